@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(ft4dem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FT4DEM_WITH_MPI "Build the MPI study runner (Open MPI)" ON)
+option(FT4DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FT4DEM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED)
+if(FT4DEM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: building without the MPI study runner")
+    set(FT4DEM_WITH_MPI OFF)
+  endif()
+endif()
+
+# Warnings for our own code only (dependencies are SYSTEM includes).
+add_library(ft4dem_warnings INTERFACE)
+target_compile_options(ft4dem_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# One static library per part of the system; each src/<part>/CMakeLists.txt defines ft4dem_<part>.
+# Dependencies run one way: cli -> ft4, doe, analysis, report -> dem -> core.
+foreach(part core io dem ft4 doe analysis report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${part}/CMakeLists.txt)
+    add_subdirectory(src/${part})
+  endif()
+endforeach()
+add_subdirectory(src/cli)
+
+if(FT4DEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FT4DEM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

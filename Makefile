@@ -1,0 +1,26 @@
+# The two commands a new user types (see README.md): `make demo` and `make test`.
+# Both install what they need (scripts/setup, apt-get only) and build with CMake in Release.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: setup build test demo bench clean
+
+setup:
+	./scripts/setup
+
+build: setup
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+demo: build
+	./scripts/demo $(BUILD)
+
+bench: build
+	./scripts/bench $(BUILD)
+
+clean:
+	rm -rf $(BUILD)

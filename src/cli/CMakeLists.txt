@@ -1,0 +1,10 @@
+file(GLOB FT4DEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ft4dem ${FT4DEM_CLI_SOURCES})
+target_link_libraries(ft4dem PRIVATE ft4dem_core CLI11::CLI11)
+# Each part's library, where it exists.
+foreach(part io dem ft4 doe analysis report)
+  if(TARGET ft4dem_${part})
+    target_link_libraries(ft4dem PRIVATE ft4dem_${part})
+  endif()
+endforeach()
+set_target_properties(ft4dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

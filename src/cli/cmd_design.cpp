@@ -1,0 +1,15 @@
+// Placeholder until the issue that builds `ft4dem design` lands: it says so instead of pretending.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+
+namespace ft4dem::cli {
+
+void add_design_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("design", "(not built yet)");
+  cmd->allow_extras();
+  cmd->callback([] { throw InputError("'ft4dem design' is not built yet"); });
+}
+
+}  // namespace ft4dem::cli

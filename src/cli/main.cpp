@@ -1,0 +1,36 @@
+// ft4dem command line: thin; parses arguments, calls the library, maps errors to exit codes.
+//   0 success, 1 internal error, 2 bad input, 3 simulation failed.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ft4dem: a virtual Freeman FT4 powder rheometer (DEM), designs of simulations, "
+               "and their statistical and sensitivity analysis"};
+  app.set_version_flag("--version", std::string("ft4dem ") + ft4dem::VERSION);
+  app.require_subcommand(1);
+  ft4dem::cli::add_scene_command(app);
+  ft4dem::cli::add_run_command(app);
+  ft4dem::cli::add_design_command(app);
+  ft4dem::cli::add_study_command(app);
+  ft4dem::cli::add_collect_command(app);
+  ft4dem::cli::add_analyze_command(app);
+  ft4dem::cli::add_report_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const ft4dem::InputError& e) {
+    std::cerr << "ft4dem: error: " << e.what() << "\n";
+    return 2;
+  } catch (const ft4dem::SimulationError& e) {
+    std::cerr << "ft4dem: simulation failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "ft4dem: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
