@@ -1,0 +1,13 @@
+# All sources under src/analysis/ (recursively) form ft4dem_analysis.
+file(GLOB_RECURSE FT4DEM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FT4DEM_ANALYSIS_SOURCES)
+  add_library(ft4dem_analysis STATIC ${FT4DEM_ANALYSIS_SOURCES})
+else()
+  add_library(ft4dem_analysis INTERFACE)
+endif()
+get_target_property(_type ft4dem_analysis TYPE)
+if(_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(ft4dem_analysis INTERFACE ft4dem_core)
+else()
+  target_link_libraries(ft4dem_analysis PUBLIC ft4dem_core)
+endif()

@@ -1,0 +1,13 @@
+# All sources under src/dem/ (recursively) form ft4dem_dem.
+file(GLOB_RECURSE FT4DEM_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FT4DEM_DEM_SOURCES)
+  add_library(ft4dem_dem STATIC ${FT4DEM_DEM_SOURCES})
+else()
+  add_library(ft4dem_dem INTERFACE)
+endif()
+get_target_property(_type ft4dem_dem TYPE)
+if(_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(ft4dem_dem INTERFACE ft4dem_core ft4dem_io OpenMP::OpenMP_CXX)
+else()
+  target_link_libraries(ft4dem_dem PUBLIC ft4dem_core ft4dem_io OpenMP::OpenMP_CXX)
+endif()

@@ -1,0 +1,29 @@
+#pragma once
+/// A uniform cell grid over a mesh's triangles in the mesh's own frame, so that the triangles
+/// near a sphere are found without testing every triangle. Built once for a rigid mesh.
+#include <vector>
+
+#include "dem/geometry/triangle_mesh.hpp"
+
+namespace ft4dem::dem {
+
+class MeshGrid {
+ public:
+  MeshGrid() = default;
+  /// `cell_size` in m (a few particle diameters is good); each triangle is listed in every cell
+  /// its bounding box (grown by `margin`) touches.
+  MeshGrid(const TriangleMesh& mesh, double cell_size);
+  /// Appends to `out` (without duplicates, sorted ascending) the triangles whose bounding box
+  /// comes within `radius` of `center` (mesh frame). Does not clear `out`.
+  void candidates(const Vec3& center, double radius, std::vector<int>& out) const;
+
+ private:
+  Vec3 lo_{};
+  double cell_ = 1.0;
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<int> cell_start_;   // CSR: cell c holds tri_of_cell_[cell_start_[c] .. cell_start_[c+1])
+  std::vector<int> tri_of_cell_;
+  std::vector<Vec3> tri_lo_, tri_hi_;
+};
+
+}  // namespace ft4dem::dem

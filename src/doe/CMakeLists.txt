@@ -1,0 +1,13 @@
+# All sources under src/doe/ (recursively) form ft4dem_doe.
+file(GLOB_RECURSE FT4DEM_DOE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FT4DEM_DOE_SOURCES)
+  add_library(ft4dem_doe STATIC ${FT4DEM_DOE_SOURCES})
+else()
+  add_library(ft4dem_doe INTERFACE)
+endif()
+get_target_property(_type ft4dem_doe TYPE)
+if(_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(ft4dem_doe INTERFACE ft4dem_core ft4dem_io)
+else()
+  target_link_libraries(ft4dem_doe PUBLIC ft4dem_core ft4dem_io)
+endif()

@@ -1,0 +1,13 @@
+# All sources under src/ft4/ (recursively) form ft4dem_ft4.
+file(GLOB_RECURSE FT4DEM_FT4_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FT4DEM_FT4_SOURCES)
+  add_library(ft4dem_ft4 STATIC ${FT4DEM_FT4_SOURCES})
+else()
+  add_library(ft4dem_ft4 INTERFACE)
+endif()
+get_target_property(_type ft4dem_ft4 TYPE)
+if(_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(ft4dem_ft4 INTERFACE ft4dem_dem)
+else()
+  target_link_libraries(ft4dem_ft4 PUBLIC ft4dem_dem)
+endif()

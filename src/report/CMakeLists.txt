@@ -1,0 +1,13 @@
+# All sources under src/report/ (recursively) form ft4dem_report.
+file(GLOB_RECURSE FT4DEM_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FT4DEM_REPORT_SOURCES)
+  add_library(ft4dem_report STATIC ${FT4DEM_REPORT_SOURCES})
+else()
+  add_library(ft4dem_report INTERFACE)
+endif()
+get_target_property(_type ft4dem_report TYPE)
+if(_type STREQUAL "INTERFACE_LIBRARY")
+  target_link_libraries(ft4dem_report INTERFACE ft4dem_analysis ft4dem_io)
+else()
+  target_link_libraries(ft4dem_report PUBLIC ft4dem_analysis ft4dem_io)
+endif()
