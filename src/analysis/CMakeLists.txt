@@ -1,13 +1,6 @@
 # All sources under src/analysis/ (recursively) form ft4dem_analysis.
+# The statistics layer reads result tables only: it links no engine library and includes no dem/ header.
 file(GLOB_RECURSE FT4DEM_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(FT4DEM_ANALYSIS_SOURCES)
-  add_library(ft4dem_analysis STATIC ${FT4DEM_ANALYSIS_SOURCES})
-else()
-  add_library(ft4dem_analysis INTERFACE)
-endif()
-get_target_property(_type ft4dem_analysis TYPE)
-if(_type STREQUAL "INTERFACE_LIBRARY")
-  target_link_libraries(ft4dem_analysis INTERFACE ft4dem_core)
-else()
-  target_link_libraries(ft4dem_analysis PUBLIC ft4dem_core)
-endif()
+add_library(ft4dem_analysis STATIC ${FT4DEM_ANALYSIS_SOURCES})
+target_link_libraries(ft4dem_analysis PUBLIC ft4dem_core Eigen3::Eigen Boost::boost
+                                             nlohmann_json::nlohmann_json)
