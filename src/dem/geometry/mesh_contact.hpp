@@ -18,9 +18,11 @@ struct MeshContact {
 };
 
 /// Contacts of a sphere (centre, radius; mesh frame) with the listed candidate triangles.
-/// Candidates are sorted by distance; a contact whose closest point lies on (within 1e-9 of the
-/// radius) a triangle already accepted is dropped, so shared edges and vertices count once while
-/// two faces meeting at a concave corner both push. Appends to `out`; returns the number added.
+/// Candidates are sorted by distance (deepest first, ties by triangle id); a contact whose closest
+/// point lies on (within 1e-9 of the radius) a triangle that comes before it in that order is
+/// dropped (it is not a local minimum of the distance over the mesh), so shared edges and
+/// vertices count once and a flat mesh of many triangles acts as one plane, while two faces
+/// meeting at a concave corner both push. Appends to `out`; returns the number added.
 int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, const Vec3& center,
                   double radius, std::vector<MeshContact>& out);
 

@@ -1,6 +1,8 @@
 #pragma once
 /// A uniform cell grid over a mesh's triangles in the mesh's own frame, so that the triangles
 /// near a sphere are found without testing every triangle. Built once for a rigid mesh.
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include "dem/geometry/triangle_mesh.hpp"
@@ -10,12 +12,15 @@ namespace ft4dem::dem {
 class MeshGrid {
  public:
   MeshGrid() = default;
-  /// `cell_size` in m (a few particle diameters is good); each triangle is listed in every cell
-  /// its bounding box (grown by `margin`) touches.
+  /// `cell_size` in m (about a particle diameter is good); each triangle is listed in every cell
+  /// its bounding box touches. A cell size that would give more than 4M cells is enlarged.
   MeshGrid(const TriangleMesh& mesh, double cell_size);
   /// Appends to `out` (without duplicates, sorted ascending) the triangles whose bounding box
   /// comes within `radius` of `center` (mesh frame). Does not clear `out`.
   void candidates(const Vec3& center, double radius, std::vector<int>& out) const;
+
+  double cell_size() const { return cell_; }
+  std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
 
  private:
   Vec3 lo_{};
@@ -24,6 +29,12 @@ class MeshGrid {
   std::vector<int> cell_start_;   // CSR: cell c holds tri_of_cell_[cell_start_[c] .. cell_start_[c+1])
   std::vector<int> tri_of_cell_;
   std::vector<Vec3> tri_lo_, tri_hi_;
+  std::vector<std::array<int, 3>> tri_cell_lo_, tri_cell_hi_;  // each triangle's cell box
+
+  std::array<int, 3> cell_of(const Vec3& p) const;  // clamped into the grid
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
+  }
 };
 
 }  // namespace ft4dem::dem

@@ -1,0 +1,123 @@
+#include "dem/geometry/mesh_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ft4dem::dem {
+
+namespace {
+/// Grids larger than this many cells get a coarser cell instead (a misconfigured cell size
+/// must not exhaust memory); 4M cells is 16 MB of offsets.
+constexpr double MAX_CELLS = 4.0e6;
+}  // namespace
+
+MeshGrid::MeshGrid(const TriangleMesh& mesh, double cell_size) {
+  const int nt = static_cast<int>(mesh.size());
+  tri_lo_.resize(nt);
+  tri_hi_.resize(nt);
+  Vec3 lo{}, hi{};
+  for (int t = 0; t < nt; ++t) {
+    Vec3 a = mesh.vertex(t, 0), b = a;
+    for (int k = 1; k < 3; ++k) {
+      const Vec3& v = mesh.vertex(t, k);
+      for (int d = 0; d < 3; ++d) {
+        a[d] = std::min(a[d], v[d]);
+        b[d] = std::max(b[d], v[d]);
+      }
+    }
+    tri_lo_[t] = a;
+    tri_hi_[t] = b;
+    if (t == 0) {
+      lo = a;
+      hi = b;
+    }
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], a[d]);
+      hi[d] = std::max(hi[d], b[d]);
+    }
+  }
+  const Vec3 ext = hi - lo;
+  double cell = cell_size > 0.0 ? cell_size : std::max({ext.x, ext.y, ext.z, 1e-12});
+  auto count = [&](double c) {
+    return (std::floor(ext.x / c) + 1) * (std::floor(ext.y / c) + 1) * (std::floor(ext.z / c) + 1);
+  };
+  while (count(cell) > MAX_CELLS) cell *= 1.25;
+  cell_ = cell;
+  lo_ = lo;
+  nx_ = static_cast<int>(std::floor(ext.x / cell)) + 1;
+  ny_ = static_cast<int>(std::floor(ext.y / cell)) + 1;
+  nz_ = static_cast<int>(std::floor(ext.z / cell)) + 1;
+  if (nt == 0) nx_ = ny_ = nz_ = 0;
+
+  tri_cell_lo_.resize(nt);
+  tri_cell_hi_.resize(nt);
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  std::vector<int> counts(ncell + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    tri_cell_lo_[t] = cell_of(tri_lo_[t]);
+    tri_cell_hi_[t] = cell_of(tri_hi_[t]);
+    const auto& a = tri_cell_lo_[t];
+    const auto& b = tri_cell_hi_[t];
+    for (int k = a[2]; k <= b[2]; ++k)
+      for (int j = a[1]; j <= b[1]; ++j)
+        for (int i = a[0]; i <= b[0]; ++i) ++counts[index(i, j, k) + 1];
+  }
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] = cell_start_[c] + counts[c + 1];
+  tri_of_cell_.resize(cell_start_[ncell]);
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int t = 0; t < nt; ++t) {
+    const auto& a = tri_cell_lo_[t];
+    const auto& b = tri_cell_hi_[t];
+    for (int k = a[2]; k <= b[2]; ++k)
+      for (int j = a[1]; j <= b[1]; ++j)
+        for (int i = a[0]; i <= b[0]; ++i) tri_of_cell_[fill[index(i, j, k)]++] = t;
+  }
+}
+
+std::array<int, 3> MeshGrid::cell_of(const Vec3& p) const {
+  auto clampi = [](double v, int n) {
+    if (!(v > 0.0)) return 0;  // also NaN
+    return v >= n - 1 ? n - 1 : static_cast<int>(v);
+  };
+  return {clampi(std::floor((p.x - lo_.x) / cell_), nx_), clampi(std::floor((p.y - lo_.y) / cell_), ny_),
+          clampi(std::floor((p.z - lo_.z) / cell_), nz_)};
+}
+
+void MeshGrid::candidates(const Vec3& center, double radius, std::vector<int>& out) const {
+  if (nx_ == 0) return;
+  const Vec3 qlo = center - Vec3{radius, radius, radius};
+  const Vec3 qhi = center + Vec3{radius, radius, radius};
+  const Vec3 glo = lo_;
+  const Vec3 ghi = lo_ + Vec3{nx_ * cell_, ny_ * cell_, nz_ * cell_};
+  for (int d = 0; d < 3; ++d)
+    if (qhi[d] < glo[d] || qlo[d] > ghi[d]) return;  // every triangle lies inside the grid
+  const std::array<int, 3> a = cell_of(qlo);
+  const std::array<int, 3> b = cell_of(qhi);
+  const std::size_t first = out.size();
+  const double r2 = radius * radius;
+  for (int k = a[2]; k <= b[2]; ++k)
+    for (int j = a[1]; j <= b[1]; ++j)
+      for (int i = a[0]; i <= b[0]; ++i) {
+        const std::size_t c = index(i, j, k);
+        for (int n = cell_start_[c]; n < cell_start_[c + 1]; ++n) {
+          const int t = tri_of_cell_[n];
+          const auto& tl = tri_cell_lo_[t];
+          // A triangle listed in several visited cells is reported only from the first of
+          // them (the low corner of the overlap of its cell box and the query's): no duplicates,
+          // no per-query scratch memory.
+          if (i != std::max(a[0], tl[0]) || j != std::max(a[1], tl[1]) || k != std::max(a[2], tl[2]))
+            continue;
+          double d2 = 0.0;
+          for (int d = 0; d < 3; ++d) {
+            const double v = center[d];
+            if (v < tri_lo_[t][d]) d2 += (tri_lo_[t][d] - v) * (tri_lo_[t][d] - v);
+            else if (v > tri_hi_[t][d]) d2 += (v - tri_hi_[t][d]) * (v - tri_hi_[t][d]);
+          }
+          if (d2 <= r2) out.push_back(t);
+        }
+      }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+}
+
+}  // namespace ft4dem::dem
