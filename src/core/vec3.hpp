@@ -43,10 +43,13 @@ inline std::ostream& operator<<(std::ostream& os, const Vec3& v) {
   return os << '(' << v.x << ", " << v.y << ", " << v.z << ')';
 }
 
-/// Rotates v about the unit axis by angle (rad), right-handed (Rodrigues).
-inline Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+/// Rotates v about the unit axis by the angle whose cosine and sine are c, s (Rodrigues).
+constexpr Vec3 rotate_cs(const Vec3& v, const Vec3& unit_axis, double c, double s) {
   return v * c + cross(unit_axis, v) * s + unit_axis * (dot(unit_axis, v) * (1.0 - c));
+}
+/// Rotates v about the unit axis by angle (rad), right-handed.
+inline Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
+  return rotate_cs(v, unit_axis, std::cos(angle), std::sin(angle));
 }
 
 }  // namespace ft4dem

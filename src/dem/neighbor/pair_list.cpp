@@ -1,0 +1,107 @@
+#include "dem/neighbor/pair_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ft4dem::dem {
+
+int CellGrid::cell_of(const Vec3& p) const {
+  const int cx = std::clamp(static_cast<int>((p.x - lo_.x) / cell_), 0, nx_ - 1);
+  const int cy = std::clamp(static_cast<int>((p.y - lo_.y) / cell_), 0, ny_ - 1);
+  const int cz = std::clamp(static_cast<int>((p.z - lo_.z) / cell_), 0, nz_ - 1);
+  return (cz * ny_ + cy) * nx_ + cx;
+}
+
+long CellGrid::build(const Vec3& lo, const Vec3& hi, double min_cell, const std::vector<Vec3>& x) {
+  lo_ = lo;
+  const Vec3 ext = hi - lo;
+  cell_ = min_cell;
+  // Keep the grid within a sane memory bound by growing the cells if the box is huge.
+  auto count = [&](double c) {
+    return std::max(1.0, std::floor(ext.x / c)) * std::max(1.0, std::floor(ext.y / c)) *
+           std::max(1.0, std::floor(ext.z / c));
+  };
+  while (count(cell_) > 2.0e7) cell_ *= 1.26;
+  nx_ = std::max(1, static_cast<int>(ext.x / cell_));
+  ny_ = std::max(1, static_cast<int>(ext.y / cell_));
+  nz_ = std::max(1, static_cast<int>(ext.z / cell_));
+  // Cells are at least `cell_` wide: stretch them to cover the box exactly.
+  cell_ = std::max({ext.x / nx_, ext.y / ny_, ext.z / nz_, cell_});
+  const std::size_t n = x.size();
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  particle_cell_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  long outside = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = x[i];
+    if (outside < 0 && !(p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x &&
+                         p.y <= hi.y && p.z <= hi.z))
+      outside = static_cast<long>(i);
+    const int c = cell_of(p);
+    particle_cell_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_items_[fill[particle_cell_[i]]++] = static_cast<int>(i);
+  return outside;
+}
+
+void CellGrid::pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
+                     std::vector<Pair>& out) const {
+  const int n = static_cast<int>(x.size());
+  constexpr int CHUNK = 1024;
+  const int nchunk = (n + CHUNK - 1) / CHUNK;
+  std::vector<std::vector<Pair>> chunk_pairs(nchunk);
+#pragma omp parallel for schedule(dynamic, 1) if (nchunk > 1)
+  for (int ch = 0; ch < nchunk; ++ch) {
+    std::vector<Pair>& local = chunk_pairs[ch];
+    std::vector<Pair> row;
+    for (int i = ch * CHUNK; i < std::min(n, (ch + 1) * CHUNK); ++i) {
+      row.clear();
+      const int c = particle_cell_[i];
+      const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= nz_) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = cy + dy;
+          if (y < 0 || y >= ny_) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = cx + dx;
+            if (xx < 0 || xx >= nx_) continue;
+            const int cell = (z * ny_ + y) * nx_ + xx;
+            for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+              const int j = cell_items_[k];
+              if (j <= i) continue;
+              const double cut = radius[i] + radius[j] + skin;
+              if (norm2(x[i] - x[j]) < cut * cut) row.push_back({i, j});
+            }
+          }
+        }
+      }
+      std::sort(row.begin(), row.end());
+      local.insert(local.end(), row.begin(), row.end());
+    }
+  }
+  out.clear();
+  std::size_t total = 0;
+  for (const auto& v : chunk_pairs) total += v.size();
+  out.reserve(total);
+  for (const auto& v : chunk_pairs) out.insert(out.end(), v.begin(), v.end());
+}
+
+std::vector<Pair> pairs_brute_force(const std::vector<Vec3>& x, const std::vector<double>& radius,
+                                    double skin) {
+  std::vector<Pair> out;
+  const int n = static_cast<int>(x.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double cut = radius[i] + radius[j] + skin;
+      if (norm2(x[i] - x[j]) < cut * cut) out.push_back({i, j});
+    }
+  return out;
+}
+
+}  // namespace ft4dem::dem

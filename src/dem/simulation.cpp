@@ -1,0 +1,711 @@
+#include "dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <variant>
+
+#include "core/error.hpp"
+#include "dem/geometry/mesh_contact.hpp"
+#include "dem/geometry/primitives.hpp"
+
+namespace ft4dem::dem {
+
+namespace {
+constexpr int CHUNK = 512;  // particles per chunk for deterministic wall-load sums
+// Below this many items a loop runs on one thread: a parallel region costs more than it saves.
+constexpr std::size_t PARALLEL_MIN = 4096;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+std::string fmt(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(5);
+  s << "(" << v.x << ", " << v.y << ", " << v.z << ") m";
+  return s.str();
+}
+}  // namespace
+
+Simulation::Simulation(SimulationOptions options) : options_(options) {
+  if (options_.threads > 0) omp_set_num_threads(options_.threads);
+}
+
+int Simulation::add_material(const Material& m) {
+  materials_.push_back(m);
+  const int old = nmat_;
+  nmat_ = static_cast<int>(materials_.size());
+  std::vector<PairParams> pp(nmat_ * nmat_);
+  std::vector<char> def(nmat_ * nmat_, 0);
+  std::vector<Interaction> in(nmat_ * nmat_);
+  for (int a = 0; a < old; ++a)
+    for (int b = 0; b < old; ++b) {
+      pp[a * nmat_ + b] = pair_params_[a * old + b];
+      def[a * nmat_ + b] = pair_defined_[a * old + b];
+      in[a * nmat_ + b] = interactions_[a * old + b];
+    }
+  pair_params_ = std::move(pp);
+  pair_defined_ = std::move(def);
+  interactions_ = std::move(in);
+  initialized_ = false;
+  return nmat_ - 1;
+}
+
+int Simulation::material_index(const std::string& name) const {
+  for (int k = 0; k < nmat_; ++k)
+    if (materials_[k].name == name) return k;
+  return -1;
+}
+
+void Simulation::set_interaction(int a, int b, const Interaction& in) {
+  const PairParams p = make_pair_params(materials_[a], materials_[b], in);
+  for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+    pair_params_[x * nmat_ + y] = p;
+    pair_defined_[x * nmat_ + y] = 1;
+    interactions_[x * nmat_ + y] = in;
+  }
+  initialized_ = false;
+}
+
+bool Simulation::has_interaction(int a, int b) const { return pair_defined_[a * nmat_ + b]; }
+
+long Simulation::add_particle(int material, double radius, const Vec3& x, const Vec3& v,
+                              const Vec3& w) {
+  const long id = next_id_++;
+  p_.add(id, material, radius, materials_[material].density, x, v, w);
+  initialized_ = false;
+  return id;
+}
+
+int Simulation::add_wall(Wall wall) {
+  if (wall.type == WallType::mesh) {
+    double reach = 0.0;
+    for (const Vec3& v : wall.mesh.vertices)
+      reach = std::max(reach, norm(v - wall.motion.axis * dot(v, wall.motion.axis)));
+    wall.mesh_reach = reach;
+  }
+  wall.set_pose(time_);
+  walls_.push_back(std::move(wall));
+  wall_loads_.emplace_back();
+  initialized_ = false;
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+int Simulation::wall_index(const std::string& name) const {
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    if (walls_[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+void Simulation::remove_particles(const std::vector<bool>& keep) {
+  const std::size_t n_old = p_.size();
+  const std::vector<int> map = p_.compact(keep);
+  // Carry pair history of kept pairs (remapped indices keep (i, j) order).
+  std::vector<Pair> pairs;
+  std::vector<ContactHistory> hist;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const int i = map[pairs_[k].i], j = map[pairs_[k].j];
+    if (i < 0 || j < 0) continue;
+    pairs.push_back({i, j});
+    hist.push_back(pair_history_[k]);
+  }
+  pairs_ = std::move(pairs);
+  pair_history_ = std::move(hist);
+  std::vector<WallSlot> slots(p_.size() * MAX_WALL_CONTACTS);
+  std::vector<int> count(p_.size(), 0);
+  for (std::size_t i = 0; i < n_old && !wall_slot_count_.empty(); ++i) {
+    if (map[i] < 0) continue;
+    count[map[i]] = wall_slot_count_[i];
+    for (int s = 0; s < MAX_WALL_CONTACTS; ++s)
+      slots[map[i] * MAX_WALL_CONTACTS + s] = wall_slots_[i * MAX_WALL_CONTACTS + s];
+  }
+  wall_slots_ = std::move(slots);
+  wall_slot_count_ = std::move(count);
+  initialized_ = false;
+}
+
+double Simulation::rayleigh_time_step(double fraction) const {
+  double t = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    t = std::min(t, rayleigh_time(p_.radius[i], materials_[p_.material[i]]));
+  return fraction * t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Setup
+
+void Simulation::choose_law() {
+  // Rolling and cohesion slots are chosen once, from what the interactions use.
+  bool cohesion = false;
+  RollingModel rolling = RollingModel::none;
+  for (int a = 0; a < nmat_; ++a)
+    for (int b = 0; b < nmat_; ++b) {
+      if (!pair_defined_[a * nmat_ + b]) continue;
+      const Interaction& in = interactions_[a * nmat_ + b];
+      if (in.cohesion_energy_density > 0.0) cohesion = true;
+      if (in.rolling_friction > 0.0 && in.rolling_model != RollingModel::none) {
+        if (rolling != RollingModel::none && rolling != in.rolling_model)
+          throw InputError("interactions: all pairs with rolling friction must use the same "
+                           "rolling_model (\"cdt\" or \"epsd\")");
+        rolling = in.rolling_model;
+      }
+    }
+  using F = ForceFn;
+  if (rolling == RollingModel::epsd)
+    force_fn_ = cohesion ? F(&Simulation::compute_forces<ContactLaw<RollingEpsd, CohesionSjkr>>)
+                         : F(&Simulation::compute_forces<ContactLaw<RollingEpsd, CohesionNone>>);
+  else if (rolling == RollingModel::cdt)
+    force_fn_ = cohesion ? F(&Simulation::compute_forces<ContactLaw<RollingCdt, CohesionSjkr>>)
+                         : F(&Simulation::compute_forces<ContactLaw<RollingCdt, CohesionNone>>);
+  else
+    force_fn_ = cohesion ? F(&Simulation::compute_forces<ContactLaw<RollingNone, CohesionSjkr>>)
+                         : F(&Simulation::compute_forces<ContactLaw<RollingNone, CohesionNone>>);
+}
+
+void Simulation::initialize() {
+  if (p_.size() == 0 && walls_.empty()) throw InputError("the simulation has no particles");
+  if (!(dt_ > 0.0)) throw InputError("time step is not set (must be > 0 s)");
+  // Every pair of materials that can touch needs an interaction.
+  std::vector<char> used(nmat_, 0);
+  for (int m : p_.material) used[m] = 1;
+  for (int a = 0; a < nmat_; ++a) {
+    if (!used[a]) continue;
+    for (int b = 0; b < nmat_; ++b)
+      if (used[b] && !pair_defined_[a * nmat_ + b])
+        throw InputError("no [[interactions]] entry for materials \"" + materials_[a].name +
+                         "\" and \"" + materials_[b].name + "\"");
+    for (const Wall& w : walls_)
+      if (!pair_defined_[a * nmat_ + w.material])
+        throw InputError("no [[interactions]] entry for materials \"" + materials_[a].name +
+                         "\" and \"" + materials_[w.material].name + "\" (wall \"" + w.name +
+                         "\")");
+  }
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) r_min = std::min(r_min, r);
+  skin_ = options_.skin > 0.0 ? options_.skin : 0.5 * (std::isfinite(r_min) ? r_min : 1.0);
+  choose_law();
+  if (wall_slot_count_.size() != p_.size()) {
+    wall_slots_.resize(p_.size() * MAX_WALL_CONTACTS);
+    wall_slot_count_.resize(p_.size(), 0);
+  }
+  wall_loads_.assign(walls_.size(), {});
+  update_walls(time_);
+  rebuild();
+  initialized_ = true;
+  (this->*force_fn_)();
+}
+
+void Simulation::update_walls(double t) {
+  for (Wall& w : walls_) w.set_pose(t);
+}
+
+bool Simulation::needs_rebuild() const {
+  const double half = 0.5 * skin_;
+  double max_d2 = 0.0;
+  const std::size_t n = p_.size();
+#pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > PARALLEL_MIN)
+  for (std::size_t i = 0; i < n; ++i) max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
+  const double max_d = std::sqrt(max_d2);
+  if (max_d > half) return true;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Wall& w = walls_[k];
+    if (w.type != WallType::mesh || !w.motion.moves()) continue;
+    const double wall_d = norm(w.origin - wall_origin_at_build_[k]) +
+                          std::fabs(w.angle - wall_angle_at_build_[k]) * w.mesh_reach;
+    if (max_d + wall_d > skin_) return true;
+  }
+  return false;
+}
+
+void Simulation::rebuild() {
+  const std::size_t n = p_.size();
+  double r_max = 0.0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  const long outside =
+      grid_.build(options_.domain_lo, options_.domain_hi, 2.0 * r_max + skin_, p_.x);
+  if (outside >= 0) diagnose_particle(static_cast<int>(outside), "left the simulation domain");
+  std::vector<Pair> pairs;
+  grid_.pairs(p_.x, p_.radius, skin_, pairs);
+  // Carry history over: both lists are sorted by (i, j).
+  std::vector<ContactHistory> hist(pairs.size());
+  for (std::size_t a = 0, b = 0; a < pairs.size() && b < pairs_.size();) {
+    if (pairs[a] == pairs_[b]) hist[a++] = pair_history_[b++];
+    else if (pairs[a] < pairs_[b]) ++a;
+    else ++b;
+  }
+  pairs_ = std::move(pairs);
+  pair_history_ = std::move(hist);
+  const std::size_t np = pairs_.size();
+  pair_force_.assign(np, {});
+  pair_torque_i_.assign(np, {});
+  pair_torque_j_.assign(np, {});
+  pair_fn_.assign(np, 0.0);
+  pair_ft_.assign(np, 0.0);
+  pair_begin_.assign(n + 1, 0);
+  jref_begin_.assign(n + 1, 0);
+  for (const Pair& pr : pairs_) {
+    ++pair_begin_[pr.i + 1];
+    ++jref_begin_[pr.j + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    pair_begin_[i + 1] += pair_begin_[i];
+    jref_begin_[i + 1] += jref_begin_[i];
+  }
+  jref_.resize(np);
+  {
+    std::vector<int> fill(jref_begin_.begin(), jref_begin_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) jref_[fill[pairs_[k].j]++] = static_cast<int>(k);
+  }
+  // Mesh candidates, found in each mesh's own frame.
+  mesh_cand_begin_.assign(walls_.size(), {});
+  mesh_cand_.assign(walls_.size(), {});
+  wall_origin_at_build_.resize(walls_.size());
+  wall_angle_at_build_.resize(walls_.size());
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Wall& w = walls_[k];
+    wall_origin_at_build_[k] = w.origin;
+    wall_angle_at_build_[k] = w.angle;
+    if (w.type != WallType::mesh) continue;
+    Vec3 lo, hi;
+    w.mesh.bounds(lo, hi);
+    const int nchunk = static_cast<int>((n + CHUNK - 1) / CHUNK);
+    std::vector<std::vector<int>> counts(nchunk), items(nchunk);
+#pragma omp parallel for schedule(dynamic, 1) if (nchunk > 1)
+    for (int ch = 0; ch < nchunk; ++ch) {
+      std::vector<int> cand;
+      for (std::size_t i = ch * CHUNK; i < std::min(n, std::size_t(ch + 1) * CHUNK); ++i) {
+        const Vec3 pb = w.to_body(p_.x[i]);
+        const double reach = p_.radius[i] + skin_;
+        cand.clear();
+        if (pb.x > lo.x - reach && pb.y > lo.y - reach && pb.z > lo.z - reach &&
+            pb.x < hi.x + reach && pb.y < hi.y + reach && pb.z < hi.z + reach)
+          w.grid.candidates(pb, reach, cand);
+        counts[ch].push_back(static_cast<int>(cand.size()));
+        items[ch].insert(items[ch].end(), cand.begin(), cand.end());
+      }
+    }
+    auto& begin = mesh_cand_begin_[k];
+    auto& cands = mesh_cand_[k];
+    begin.assign(1, 0);
+    begin.reserve(n + 1);
+    for (int ch = 0; ch < nchunk; ++ch) {
+      for (int c : counts[ch]) begin.push_back(begin.back() + c);
+      cands.insert(cands.end(), items[ch].begin(), items[ch].end());
+    }
+  }
+  x_at_build_ = p_.x;
+  ++builds_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The step: velocity Verlet (as LIGGGHTS nve/sphere).
+//   1. half kick and drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v
+//   2. time advances; walls move to their pose at the new time
+//   3. neighbour lists rebuilt if a particle (or a moving mesh) has moved far enough
+//   4. forces: particle pairs, then per particle: walls, gravity, sums (wall loads summed
+//      at the contact points)
+//   5. half kick: v += dt/2 F/m, w += dt/2 T/I
+
+void Simulation::step() {
+  if (!initialized_) initialize();
+  integrate_first_half();
+  time_ += dt_;
+  ++steps_;
+  update_walls(time_);
+  if (needs_rebuild()) rebuild();
+  (this->*force_fn_)();
+  integrate_second_half();
+}
+
+void Simulation::integrate_first_half() {
+  const std::size_t n = p_.size();
+  const double h = 0.5 * dt_;
+#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += p_.f[i] * (h / p_.mass[i]);
+    p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+    p_.x[i] += p_.v[i] * dt_;
+  }
+}
+
+void Simulation::integrate_second_half() {
+  const std::size_t n = p_.size();
+  const double h = 0.5 * dt_;
+  long bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad) if (n > PARALLEL_MIN)
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += p_.f[i] * (h / p_.mass[i]);
+    p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+    if (!is_finite(p_.x[i]) || !is_finite(p_.v[i]) || !is_finite(p_.w[i]))
+      bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
+  }
+  if (bad >= 0) diagnose_particle(static_cast<int>(n - bad), "has a non-finite state (NaN)");
+}
+
+template <class Law>
+void Simulation::compute_forces() {
+  const std::size_t n = p_.size();
+  const std::size_t np = pairs_.size();
+  const LawOptions law = options_.law;
+  const double dt = dt_;
+  double worst = 0.0;  // largest overlap / smaller radius
+
+  // 1. Particle pairs: each pair once, results stored per pair.
+#pragma omp parallel for schedule(static) reduction(max : worst) if (np > PARALLEL_MIN)
+  for (std::size_t k = 0; k < np; ++k) {
+    const int i = pairs_[k].i, j = pairs_[k].j;
+    const Vec3 d = p_.x[i] - p_.x[j];
+    const double ri = p_.radius[i], rj = p_.radius[j];
+    const double dist2 = norm2(d);
+    if (dist2 >= (ri + rj) * (ri + rj)) {
+      pair_history_[k] = {};
+      pair_force_[k] = {};
+      pair_torque_i_[k] = {};
+      pair_torque_j_[k] = {};
+      pair_fn_[k] = pair_ft_[k] = 0.0;
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const double overlap = ri + rj - dist;
+    worst = std::max(worst, overlap / std::min(ri, rj));
+    const Vec3 nrm = d / dist;
+    const Vec3 arm_i = nrm * -(ri - 0.5 * overlap);
+    const Vec3 arm_j = nrm * (rj - 0.5 * overlap);
+    kernels::ContactState c;
+    c.normal = nrm;
+    c.overlap = overlap;
+    c.r_eff = ri * rj / (ri + rj);
+    c.m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+    c.i_eff = p_.inertia[i] * p_.inertia[j] / (p_.inertia[i] + p_.inertia[j]);
+    c.cohesion_radius = 2.0 * c.r_eff;
+    c.v_rel = (p_.v[i] + cross(p_.w[i], arm_i)) - (p_.v[j] + cross(p_.w[j], arm_j));
+    c.w_rel = p_.w[i] - p_.w[j];
+    c.dt = dt;
+    const ContactOutput out =
+        Law::apply(pair_params(p_.material[i], p_.material[j]), c, pair_history_[k], law);
+    pair_force_[k] = out.force;
+    pair_torque_i_[k] = cross(arm_i, out.force) + out.torque;
+    pair_torque_j_[k] = cross(arm_j, -out.force) - out.torque;
+    pair_fn_[k] = out.f_normal;
+    pair_ft_[k] = out.f_tangential;
+  }
+
+  // 2. Per particle: gather pairs, walls, gravity. Wall loads are summed per fixed chunk of
+  //    particles, then over chunks in order, so the sums do not depend on the thread count.
+  const std::size_t nw = walls_.size();
+  const int nchunk = static_cast<int>((n + CHUNK - 1) / CHUNK);
+  chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
+#pragma omp parallel for schedule(static) reduction(max : worst) if (nchunk > 1)
+  for (int ch = 0; ch < nchunk; ++ch) {
+    WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
+    for (std::size_t i = ch * CHUNK; i < std::min(n, std::size_t(ch + 1) * CHUNK); ++i) {
+      Vec3 f = gravity_ * p_.mass[i];
+      Vec3 t{};
+      for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
+        f += pair_force_[k];
+        t += pair_torque_i_[k];
+      }
+      for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {
+        const int k = jref_[r];
+        f -= pair_force_[k];
+        t += pair_torque_j_[k];
+      }
+      p_.f[i] = f;
+      p_.t[i] = t;
+      if (nw) wall_contacts<Law>(static_cast<int>(i), loads, worst);
+    }
+  }
+  for (std::size_t w = 0; w < nw; ++w) {
+    WallLoad sum;
+    for (int ch = 0; ch < nchunk; ++ch) {
+      sum.force += chunk_loads_[static_cast<std::size_t>(ch) * nw + w].force;
+      sum.torque += chunk_loads_[static_cast<std::size_t>(ch) * nw + w].torque;
+    }
+    wall_loads_[w] = sum;
+  }
+  if (worst > options_.max_overlap_fraction) diagnose_overlap(worst);
+}
+
+template <class Law>
+void Simulation::wall_contacts(int i, WallLoad* loads, double& worst) {
+  struct Found {
+    int wall;
+    Vec3 point_body, point, normal;
+    double overlap;
+  };
+  Found found[MAX_WALL_CONTACTS];
+  int nfound = 0;
+  const Vec3 x = p_.x[i];
+  const double r = p_.radius[i];
+  thread_local std::vector<MeshContact> mesh_hits;
+  auto push = [&](int w, const Vec3& pb, const Vec3& pw, const Vec3& nw, double ov) {
+    if (nfound == MAX_WALL_CONTACTS)
+      diagnose_particle(i, "touches more than " + std::to_string(MAX_WALL_CONTACTS) +
+                               " wall patches at once");
+    found[nfound++] = {w, pb, pw, nw, ov};
+  };
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Wall& w = walls_[k];
+    const Vec3 xb = w.to_body(x);
+    std::optional<WallContact> c;
+    switch (w.type) {
+      case WallType::plane: c = plane_contact(w.point, w.normal, xb, r); break;
+      case WallType::disc: c = disc_contact(w.point, w.normal, w.radius, xb, r); break;
+      case WallType::cylinder:
+        c = cylinder_inner_contact(w.point, w.normal, w.radius, w.z_lo, w.z_hi, xb, r);
+        break;
+      case WallType::mesh: {
+        const auto& begin = mesh_cand_begin_[k];
+        if (begin[i] == begin[i + 1]) break;
+        thread_local std::vector<int> cand;
+        cand.assign(mesh_cand_[k].begin() + begin[i], mesh_cand_[k].begin() + begin[i + 1]);
+        mesh_hits.clear();
+        mesh_contacts(w.mesh, cand, xb, r, mesh_hits);
+        for (const MeshContact& m : mesh_hits)
+          push(static_cast<int>(k), m.point, w.to_world(m.point), w.dir_to_world(m.normal),
+               m.overlap);
+        break;
+      }
+    }
+    if (c) push(static_cast<int>(k), c->point, w.to_world(c->point), w.dir_to_world(c->normal),
+                c->overlap);
+  }
+  WallSlot* slots = &wall_slots_[static_cast<std::size_t>(i) * MAX_WALL_CONTACTS];
+  const int nold = wall_slot_count_[i];
+  if (nfound == 0) {
+    wall_slot_count_[i] = 0;
+    return;
+  }
+  // Match each contact to the nearest old contact with the same wall (history follows a
+  // contact from triangle to triangle of a mesh).
+  WallSlot next[MAX_WALL_CONTACTS];
+  bool taken[MAX_WALL_CONTACTS] = {};
+  const double match2 = 0.25 * r * r;
+  Vec3 f = p_.f[i], t = p_.t[i];
+  for (int a = 0; a < nfound; ++a) {
+    const Found& fc = found[a];
+    int best = -1;
+    double best_d2 = match2;
+    for (int s = 0; s < nold; ++s) {
+      if (taken[s] || slots[s].wall != fc.wall) continue;
+      const double d2 = norm2(slots[s].point - fc.point_body);
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = s;
+      }
+    }
+    WallSlot& ns = next[a];
+    ns.wall = fc.wall;
+    ns.point = fc.point_body;
+    if (best >= 0) {
+      taken[best] = true;
+      ns.history = slots[best].history;
+    }
+    const Wall& w = walls_[fc.wall];
+    const Vec3 arm = fc.point - x;
+    kernels::ContactState c;
+    c.normal = fc.normal;
+    c.overlap = fc.overlap;
+    c.r_eff = r;
+    c.m_eff = p_.mass[i];
+    c.i_eff = p_.inertia[i];
+    c.cohesion_radius = r;
+    c.v_rel = (p_.v[i] + cross(p_.w[i], arm)) - w.velocity_at(fc.point);
+    c.w_rel = p_.w[i];  // as LIGGGHTS: the wall's own rotation is not subtracted
+    c.dt = dt_;
+    worst = std::max(worst, fc.overlap / r);
+    const ContactOutput out =
+        Law::apply(pair_params(p_.material[i], w.material), c, ns.history, options_.law);
+    f += out.force;
+    t += cross(arm, out.force) + out.torque;
+    ns.overlap = fc.overlap;
+    ns.f_normal = out.f_normal;
+    ns.f_tangential = out.f_tangential;
+    WallLoad& load = loads[fc.wall];
+    load.force -= out.force;
+    load.torque += cross(fc.point - w.origin, -out.force);
+    if (options_.rolling_reaction_on_walls) load.torque -= out.torque;
+  }
+  for (int a = 0; a < nfound; ++a) slots[a] = next[a];
+  wall_slot_count_[i] = nfound;
+  p_.f[i] = f;
+  p_.t[i] = t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Diagnosis
+
+void Simulation::diagnose_particle(int i, const std::string& what) {
+  std::ostringstream msg;
+  msg << "particle " << p_.id[i] << " " << what << " at t = " << fmt(time_) << " s (step "
+      << steps_ << "), position " << fmt(p_.x[i]) << ", velocity " << fmt(norm(p_.v[i]))
+      << " m/s. Domain " << fmt(options_.domain_lo) << " to " << fmt(options_.domain_hi)
+      << ". Time step " << fmt(dt_) << " s = " << fmt(dt_ / rayleigh_time_step(1.0))
+      << " of the Rayleigh time. Likely cause: the time step is too large for the stiffness "
+         "(reduce time_step or time_step_fraction, or Young's modulus), or the domain is too "
+         "small for where the particles go.";
+  throw SimulationError(msg.str());
+}
+
+void Simulation::diagnose_overlap(double worst) {
+  // Find the contact with the worst overlap (serially; this is the failure path).
+  std::ostringstream where;
+  double best = 0.0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const int i = pairs_[k].i, j = pairs_[k].j;
+    const double ov = p_.radius[i] + p_.radius[j] - norm(p_.x[i] - p_.x[j]);
+    const double fr = ov / std::min(p_.radius[i], p_.radius[j]);
+    if (fr > best) {
+      best = fr;
+      where.str("");
+      where << "particles " << p_.id[i] << " and " << p_.id[j] << " at " << fmt(p_.x[i]);
+    }
+  }
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (int s = 0; s < wall_slot_count_[i]; ++s) {
+      const WallSlot& sl = wall_slots_[i * MAX_WALL_CONTACTS + s];
+      if (sl.overlap / p_.radius[i] > best) {
+        best = sl.overlap / p_.radius[i];
+        where.str("");
+        where << "particle " << p_.id[i] << " and wall \"" << walls_[sl.wall].name << "\" at "
+              << fmt(p_.x[i]);
+      }
+    }
+  std::ostringstream msg;
+  msg << "overlap of " << fmt(worst) << " of the radius (limit " << options_.max_overlap_fraction
+      << ") between " << where.str() << " at t = " << fmt(time_) << " s (step " << steps_
+      << "). Time step " << fmt(dt_) << " s = " << fmt(dt_ / rayleigh_time_step(1.0))
+      << " of the Rayleigh time. Likely cause: the time step is too large for the stiffness, "
+         "or particles were inserted overlapping or too fast.";
+  throw SimulationError(msg.str());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output and state
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * p_.mass[i] * norm2(p_.v[i]) + 0.5 * p_.inertia[i] * norm2(p_.w[i]);
+  return e;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  std::vector<ContactRecord> out;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const int i = pairs_[k].i, j = pairs_[k].j;
+    const double ov = p_.radius[i] + p_.radius[j] - norm(p_.x[i] - p_.x[j]);
+    if (ov <= 0.0) continue;
+    out.push_back({i, j, -1, ov, pair_fn_[k], pair_ft_[k]});
+  }
+  for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
+    for (int s = 0; s < wall_slot_count_[i]; ++s) {
+      const WallSlot& sl = wall_slots_[i * MAX_WALL_CONTACTS + s];
+      out.push_back({static_cast<int>(i), -1, sl.wall, sl.overlap, sl.f_normal, sl.f_tangential});
+    }
+  return out;
+}
+
+namespace {
+template <class T>
+void put(std::ostream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ostream& os, const std::vector<T>& v) {
+  put(os, static_cast<std::uint64_t>(v.size()));
+  os.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T>
+void get(std::istream& is, T& v) {
+  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!is) throw InputError("checkpoint is truncated");
+}
+template <class T>
+void get_vec(std::istream& is, std::vector<T>& v) {
+  std::uint64_t n = 0;
+  get(is, n);
+  if (n > (1ULL << 34)) throw InputError("checkpoint is corrupt");
+  v.resize(n);
+  is.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+  if (!is) throw InputError("checkpoint is truncated");
+}
+constexpr std::uint64_t CHECKPOINT_MAGIC = 0x3130304d45443446ULL;  // "F4DEM001"
+}  // namespace
+
+void Simulation::save_state(std::ostream& os) const {
+  put(os, CHECKPOINT_MAGIC);
+  put(os, time_);
+  put(os, steps_);
+  put(os, next_id_);
+  put(os, dt_);
+  put_vec(os, p_.id); put_vec(os, p_.material); put_vec(os, p_.radius); put_vec(os, p_.mass);
+  put_vec(os, p_.inertia); put_vec(os, p_.x); put_vec(os, p_.v); put_vec(os, p_.w);
+  put_vec(os, p_.f); put_vec(os, p_.t);
+  put_vec(os, pairs_); put_vec(os, pair_history_);
+  put_vec(os, wall_slots_); put_vec(os, wall_slot_count_);
+  put_vec(os, x_at_build_);
+  put_vec(os, wall_origin_at_build_);
+  put_vec(os, wall_angle_at_build_);
+}
+
+void Simulation::load_state(std::istream& is) {
+  std::uint64_t magic = 0;
+  get(is, magic);
+  if (magic != CHECKPOINT_MAGIC) throw InputError("not an ft4dem checkpoint");
+  get(is, time_);
+  get(is, steps_);
+  get(is, next_id_);
+  get(is, dt_);
+  get_vec(is, p_.id); get_vec(is, p_.material); get_vec(is, p_.radius); get_vec(is, p_.mass);
+  get_vec(is, p_.inertia); get_vec(is, p_.x); get_vec(is, p_.v); get_vec(is, p_.w);
+  get_vec(is, p_.f); get_vec(is, p_.t);
+  get_vec(is, pairs_); get_vec(is, pair_history_);
+  get_vec(is, wall_slots_); get_vec(is, wall_slot_count_);
+  std::vector<Vec3> x_build;
+  std::vector<Vec3> wo;
+  std::vector<double> wa;
+  get_vec(is, x_build);
+  get_vec(is, wo);
+  get_vec(is, wa);
+  // Rebuild the neighbour lists exactly as the saved run had them: the list is rebuilt from the
+  // positions at the last build (the pair set depends only on those), history carried over.
+  initialized_ = false;
+  const std::vector<Vec3> x_now = p_.x;
+  const double t_now = time_;
+  if (!(dt_ > 0.0)) throw InputError("checkpoint has no time step");
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) r_min = std::min(r_min, r);
+  skin_ = options_.skin > 0.0 ? options_.skin : 0.5 * (std::isfinite(r_min) ? r_min : 1.0);
+  choose_law();
+  wall_loads_.assign(walls_.size(), {});
+  // Poses at the last build, then the list from the positions at the last build.
+  p_.x = x_build;
+  for (std::size_t k = 0; k < walls_.size() && k < wo.size(); ++k) {
+    walls_[k].origin = wo[k];
+    walls_[k].angle = wa[k];
+    walls_[k].cos_angle = std::cos(wa[k]);
+    walls_[k].sin_angle = std::sin(wa[k]);
+  }
+  const std::vector<Pair> saved_pairs = pairs_;
+  const std::vector<ContactHistory> saved_hist = pair_history_;
+  rebuild();
+  if (!(pairs_ == saved_pairs)) throw InputError("checkpoint does not match this configuration");
+  pair_history_ = saved_hist;
+  p_.x = x_now;
+  time_ = t_now;
+  update_walls(time_);
+  initialized_ = true;
+  // Forces of the saved state were saved (f, t); pair force buffers are recomputed at the next
+  // step from the positions, so nothing else is needed.
+}
+
+}  // namespace ft4dem::dem

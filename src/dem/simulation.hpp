@@ -1,0 +1,160 @@
+#pragma once
+/// The DEM simulation: particles, walls, contact law and the step loop (velocity Verlet).
+/// The step sequence is written once, in Simulation::step(), and in ARCHITECTURE.md.
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "dem/contact/contact_law.hpp"
+#include "dem/material.hpp"
+#include "dem/neighbor/pair_list.hpp"
+#include "dem/particles.hpp"
+#include "dem/wall.hpp"
+
+namespace ft4dem::dem {
+
+struct SimulationOptions {
+  Vec3 domain_lo{-1.0, -1.0, -1.0};  ///< m; a particle leaving the box stops the run
+  Vec3 domain_hi{1.0, 1.0, 1.0};
+  double skin = 0.0;                 ///< Verlet skin, m; 0 = half the smallest radius
+  double max_overlap_fraction = 0.2;  ///< of the smaller radius; beyond it the run stops
+  LawOptions law;
+  bool rolling_reaction_on_walls = false;  ///< add rolling torques' reaction to wall torque
+  int threads = 0;                   ///< 0 = OpenMP default
+};
+
+/// One contact, for output.
+struct ContactRecord {
+  int i = -1;          ///< particle index
+  int j = -1;          ///< particle index, or -1 for a wall
+  int wall = -1;       ///< wall index, or -1
+  double overlap = 0.0;       ///< m
+  double f_normal = 0.0;      ///< N, signed (> 0 repulsive)
+  double f_tangential = 0.0;  ///< N
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationOptions options);
+
+  int add_material(const Material& m);
+  int material_index(const std::string& name) const;  ///< -1 if unknown
+  const std::vector<Material>& materials() const { return materials_; }
+  void set_interaction(int a, int b, const Interaction& in);
+  bool has_interaction(int a, int b) const;
+
+  /// Adds a sphere; returns its id.
+  long add_particle(int material, double radius, const Vec3& x, const Vec3& v = {},
+                    const Vec3& w = {});
+  int add_wall(Wall wall);
+  /// Keeps particles with keep[index] true; contact history of the kept ones is preserved.
+  void remove_particles(const std::vector<bool>& keep);
+
+  void set_gravity(const Vec3& g) { gravity_ = g; }
+  void set_time_step(double dt) { dt_ = dt; }
+  /// fraction * Rayleigh time of the smallest sphere (Eq. 6).
+  double rayleigh_time_step(double fraction) const;
+  double time_step() const { return dt_; }
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  double skin() const { return skin_; }
+  long neighbor_builds() const { return builds_; }
+
+  /// Builds neighbour lists and evaluates forces at the current state (step() does it when
+  /// needed); after it, wall loads and contacts describe the current time.
+  void prepare() {
+    if (!initialized_) initialize();
+  }
+  /// Advances one time step.
+  void step();
+  /// Advances n steps.
+  void run(long n) {
+    for (long k = 0; k < n; ++k) step();
+  }
+
+  const Particles& particles() const { return p_; }
+  /// Mutable access (e.g. to set velocities); call invalidate() after moving particles.
+  Particles& particles_mut() { return p_; }
+  void invalidate() { initialized_ = false; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  Wall& wall(int k) { return walls_[k]; }
+  int wall_index(const std::string& name) const;
+  /// Force and torque on wall k from the last force evaluation.
+  const WallLoad& wall_load(int k) const { return wall_loads_[k]; }
+
+  double kinetic_energy() const;  ///< translational + rotational, J
+  std::vector<ContactRecord> contacts() const;
+
+  /// Binary checkpoint of the dynamic state (particles, contact history, time). Geometry,
+  /// materials and motion come from the configuration and must match on load.
+  void save_state(std::ostream& os) const;
+  void load_state(std::istream& is);
+
+ private:
+  struct WallSlot {
+    int wall = -1;
+    Vec3 point{};  ///< body frame, for matching across triangles
+    ContactHistory history;
+    double overlap = 0.0, f_normal = 0.0, f_tangential = 0.0;
+  };
+  static constexpr int MAX_WALL_CONTACTS = 8;
+  using ForceFn = void (Simulation::*)();
+
+  void initialize();
+  void choose_law();
+  void update_walls(double t);
+  bool needs_rebuild() const;
+  void rebuild();
+  template <class Law>
+  void compute_forces();
+  template <class Law>
+  void wall_contacts(int i, WallLoad* chunk_loads, double& worst_fraction);
+  void integrate_first_half();
+  void integrate_second_half();
+  [[noreturn]] void diagnose_overlap(double worst);
+  [[noreturn]] void diagnose_particle(int i, const std::string& what);
+  const PairParams& pair_params(int a, int b) const { return pair_params_[a * nmat_ + b]; }
+
+  SimulationOptions options_;
+  std::vector<Material> materials_;
+  std::vector<PairParams> pair_params_;
+  std::vector<char> pair_defined_;
+  int nmat_ = 0;
+  std::vector<Interaction> interactions_;
+
+  Particles p_;
+  long next_id_ = 0;
+  std::vector<Wall> walls_;
+  std::vector<WallLoad> wall_loads_;
+
+  Vec3 gravity_{};
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  long steps_ = 0;
+  double skin_ = 0.0;
+  bool initialized_ = false;
+  ForceFn force_fn_ = nullptr;
+
+  // Neighbour state.
+  CellGrid grid_;
+  long builds_ = 0;
+  std::vector<Pair> pairs_;
+  std::vector<ContactHistory> pair_history_;
+  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  std::vector<double> pair_fn_, pair_ft_;
+  std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
+  std::vector<int> jref_begin_, jref_;     // pairs with second index j
+  std::vector<Vec3> x_at_build_;
+  std::vector<Vec3> wall_origin_at_build_;
+  std::vector<double> wall_angle_at_build_;
+  std::vector<std::vector<int>> mesh_cand_begin_, mesh_cand_;  // per wall: CSR over particles
+
+  // Wall contact state per particle.
+  std::vector<WallSlot> wall_slots_;  // MAX_WALL_CONTACTS per particle
+  std::vector<int> wall_slot_count_;
+
+  std::vector<WallLoad> chunk_loads_;
+};
+
+}  // namespace ft4dem::dem

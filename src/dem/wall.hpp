@@ -1,0 +1,103 @@
+#pragma once
+/// Walls and rigid bodies: planes, discs, inner cylinders and triangle meshes, each a contact
+/// partner of infinite radius and mass, with prescribed motion as a function of time.
+/// Geometry is stored in the body frame; world = origin(t) + R(angle(t)) * body.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "dem/geometry/mesh_grid.hpp"
+#include "dem/geometry/triangle_mesh.hpp"
+
+namespace ft4dem::dem {
+
+enum class WallType { plane, disc, cylinder, mesh };
+
+/// Prescribed motion: constant linear velocity and angular velocity about the body axis over
+/// each time segment [t_begin, t_end); at rest outside the segments.
+struct MotionSegment {
+  double t_begin = 0.0, t_end = 0.0;  ///< s
+  Vec3 velocity{};                    ///< m/s
+  double angular_velocity = 0.0;      ///< rad/s about the body axis (right-handed)
+};
+
+struct Motion {
+  Vec3 origin0{};                ///< body origin at t = 0 (world), m
+  Vec3 axis{0.0, 0.0, 1.0};      ///< unit rotation axis (fixed in world and body)
+  std::vector<MotionSegment> segments;
+
+  bool moves() const { return !segments.empty(); }
+  /// Origin (m) and angle (rad) at time t, integrated exactly over the segments.
+  void pose(double t, Vec3& origin, double& angle) const {
+    origin = origin0;
+    angle = 0.0;
+    for (const auto& s : segments) {
+      const double a = std::max(s.t_begin, std::min(t, s.t_end)) - s.t_begin;
+      if (a <= 0.0) continue;
+      origin += s.velocity * a;
+      angle += s.angular_velocity * a;
+    }
+  }
+  /// Linear velocity (m/s) and angular velocity (rad/s) at time t.
+  void rates(double t, Vec3& velocity, double& angular_velocity) const {
+    velocity = {};
+    angular_velocity = 0.0;
+    for (const auto& s : segments)
+      if (t >= s.t_begin && t < s.t_end) {
+        velocity += s.velocity;
+        angular_velocity += s.angular_velocity;
+      }
+  }
+};
+
+struct Wall {
+  std::string name;
+  WallType type = WallType::plane;
+  int material = 0;
+  // Body-frame geometry (relative to the body origin).
+  Vec3 point{};                   ///< plane/disc point or cylinder axis point, m
+  Vec3 normal{0.0, 0.0, 1.0};     ///< plane/disc normal or cylinder axis, unit
+  double radius = 0.0;            ///< disc or cylinder radius, m
+  double z_lo = -1e300, z_hi = 1e300;  ///< cylinder axial limits from `point`, m
+  TriangleMesh mesh;              ///< body frame
+  MeshGrid grid;
+  double mesh_reach = 0.0;        ///< largest distance of a mesh vertex from the axis, m
+  Motion motion;
+
+  // Current pose (updated each step by the simulation).
+  Vec3 origin{};
+  double angle = 0.0;
+  Vec3 velocity{};
+  double angular_velocity = 0.0;
+  double cos_angle = 1.0, sin_angle = 0.0;
+
+  void set_pose(double t) {
+    motion.pose(t, origin, angle);
+    motion.rates(t, velocity, angular_velocity);
+    cos_angle = std::cos(angle);
+    sin_angle = std::sin(angle);
+  }
+  Vec3 to_body(const Vec3& p) const {
+    return rotate_cs(p - origin, motion.axis, cos_angle, -sin_angle);
+  }
+  Vec3 to_world(const Vec3& p) const {
+    return origin + rotate_cs(p, motion.axis, cos_angle, sin_angle);
+  }
+  Vec3 dir_to_world(const Vec3& d) const {
+    return rotate_cs(d, motion.axis, cos_angle, sin_angle);
+  }
+  /// Velocity of the body at world point p.
+  Vec3 velocity_at(const Vec3& p) const {
+    return velocity + cross(motion.axis * angular_velocity, p - origin);
+  }
+};
+
+/// Force and torque on a wall, summed at the contact points; torque about the body origin.
+struct WallLoad {
+  Vec3 force{};   ///< N
+  Vec3 torque{};  ///< N m, about the wall's origin
+};
+
+}  // namespace ft4dem::dem
