@@ -130,6 +130,34 @@ const DesignAnalysis* AnalysisResults::design(const std::string& n) const {
   return nullptr;
 }
 
+std::vector<Term> parse_terms(const std::vector<std::string>& names,
+                              const std::vector<std::string>& fnames) {
+  auto factor = [&](const std::string& n, const std::string& term) {
+    for (std::size_t i = 0; i < fnames.size(); ++i)
+      if (fnames[i] == n) return static_cast<int>(i);
+    std::string list;
+    for (const auto& f : fnames) list += (list.empty() ? "" : ", ") + f;
+    throw InputError("term '" + term + "': '" + n + "' is not a factor (factors: " + list + ")");
+  };
+  std::vector<Term> out;
+  for (const auto& n : names) {
+    Term t{n, {}};
+    if (n == "intercept") {
+    } else if (const auto star = n.find('*'); star != std::string::npos) {
+      t.factors = {factor(n.substr(0, star), n), factor(n.substr(star + 1), n)};
+    } else if (n.size() > 2 && n.substr(n.size() - 2) == "^2") {
+      const int f = factor(n.substr(0, n.size() - 2), n);
+      t.factors = {f, f};
+    } else {
+      t.factors = {factor(n, n)};
+    }
+    for (const auto& o : out)
+      if (o.name == n) throw InputError("term '" + n + "' is listed twice");
+    out.push_back(t);
+  }
+  return out;
+}
+
 std::vector<std::string> design_names(const CsvTable& table, const AnalyzeOptions& o) {
   std::vector<std::string> names = {"full"};
   auto add = [&](const std::string& s) {
@@ -248,10 +276,26 @@ AnalysisResults analyze(const CsvTable& table, const AnalyzeOptions& o) {
       for (Eigen::Index i = 0; i < n; ++i)
         y(i) = table.number(rows[static_cast<std::size_t>(i)], rcol[ri]);
       ra.observed.assign(y.data(), y.data() + n);
-      const auto terms = start_model(z, fnames, o.quadratic, ra.start_level, ra.notes);
+      std::vector<Term> terms;
+      if (o.terms.empty()) {
+        terms = start_model(z, fnames, o.quadratic, ra.start_level, ra.notes);
+      } else {
+        terms = parse_terms(o.terms, fnames);
+        ra.start_level = "fixed";
+      }
       std::vector<std::string> names;
       for (const auto& t : terms) names.push_back(t.name);
-      ra.reduction = reduce(design_matrix(z, terms), y, names, o.rule);
+      if (o.terms.empty()) {
+        ra.reduction = reduce(design_matrix(z, terms), y, names, o.rule);
+      } else {
+        ra.reduction.start_terms = names;
+        ra.reduction.ranking = names;
+        for (std::size_t c = 0; c < names.size(); ++c)
+          ra.reduction.final_columns.push_back(static_cast<int>(c));
+        ra.reduction.start_fit = OlsModel(y, design_matrix(z, terms), names).fit();
+        ra.reduction.final_fit = ra.reduction.start_fit;
+        ra.notes.push_back("fixed model given by the user: no reduction");
+      }
       if (o.pca) {
         Eigen::MatrixXd data(n, static_cast<Eigen::Index>(nf) + 1);
         data << z, y;
@@ -269,15 +313,15 @@ AnalysisResults analyze(const CsvTable& table, const AnalyzeOptions& o) {
 
 namespace {
 
-nlohmann::json num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+nlohmann::ordered_json num(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
-nlohmann::json opt(const std::optional<double>& v) {
-  return v ? num(*v) : nlohmann::json(nullptr);
+nlohmann::ordered_json opt(const std::optional<double>& v) {
+  return v ? num(*v) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::json terms_json(const OlsResults& f) {
-  nlohmann::json a = nlohmann::json::array();
+nlohmann::ordered_json terms_json(const OlsResults& f) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const auto& t : f.terms)
     a.push_back({{"name", t.name},
                  {"estimate", num(t.estimate)},
@@ -292,8 +336,8 @@ nlohmann::json terms_json(const OlsResults& f) {
 
 }  // namespace
 
-nlohmann::json to_json(const AnalysisResults& r) {
-  nlohmann::json j;
+nlohmann::ordered_json to_json(const AnalysisResults& r) {
+  nlohmann::ordered_json j;
   j["ft4dem_version"] = VERSION;
   j["schema_version"] = ANALYSIS_SCHEMA_VERSION;
   j["source"] = r.source;
@@ -302,9 +346,9 @@ nlohmann::json to_json(const AnalysisResults& r) {
   j["quadratic"] = r.quadratic;
   j["encoding_name"] = r.encoding;
   j["notes"] = r.notes;
-  nlohmann::json enc = nlohmann::json::object();
+  nlohmann::ordered_json enc = nlohmann::ordered_json::object();
   for (const auto& f : r.factors) {
-    nlohmann::json e = {{"column", f.column}, {"transform", f.transform_label()}, {"unit", f.unit}};
+    nlohmann::ordered_json e = {{"column", f.column}, {"transform", f.transform_label()}, {"unit", f.unit}};
     if (f.coded) {
       e["low"] = f.low;
       e["high"] = f.high;
@@ -312,16 +356,16 @@ nlohmann::json to_json(const AnalysisResults& r) {
     enc[f.name] = e;
   }
   j["encoding"] = enc;
-  nlohmann::json designs = nlohmann::json::object();
+  nlohmann::ordered_json designs = nlohmann::ordered_json::object();
   for (const auto& d : r.designs) {
-    nlohmann::json dj;
+    nlohmann::ordered_json dj;
     dj["rows"] = d.rows;
     dj["points"] = d.points;
     dj["notes"] = d.notes;
-    nlohmann::json resp = nlohmann::json::object();
+    nlohmann::ordered_json resp = nlohmann::ordered_json::object();
     for (const auto& ra : d.responses) {
       const auto& f = ra.final_fit();
-      nlohmann::json rj;
+      nlohmann::ordered_json rj;
       rj["column"] = ra.column;
       rj["unit"] = ra.unit;
       rj["n"] = f.n;
@@ -341,7 +385,7 @@ nlohmann::json to_json(const AnalysisResults& r) {
                          {"df_resid", ra.reduction.start_fit.df_resid},
                          {"terms", terms_json(ra.reduction.start_fit)}};
       rj["ranking"] = ra.reduction.ranking;
-      nlohmann::json el = nlohmann::json::array();
+      nlohmann::ordered_json el = nlohmann::ordered_json::array();
       for (const auto& s : ra.reduction.steps)
         el.push_back({{"step", s.step},
                       {"term", s.term},
@@ -349,6 +393,8 @@ nlohmann::json to_json(const AnalysisResults& r) {
                       {"p_before", s.p_before},
                       {"partial_F", num(s.partial_f)},
                       {"F_crit", num(s.f_crit)},
+                      {"df1", s.df1},
+                      {"df2", s.df2},
                       {"accepted", s.accepted}});
       rj["elimination"] = el;
       rj["observed"] = ra.observed;

@@ -34,6 +34,9 @@ struct AnalyzeOptions {
   ReductionRule rule;
   bool quadratic = false;
   bool pca = true;
+  /// When not empty: fit exactly these terms ("intercept", "mu_s", "mu_s*mu_r", "Y^2"), no
+  /// reduction (to check a published model against the data).
+  std::vector<std::string> terms;
 };
 
 /// The analysis of one response on one design.
@@ -41,7 +44,7 @@ struct ResponseAnalysis {
   std::string name;
   std::string column;
   std::string unit;
-  std::string start_level;  ///< "eq14+quadratic", "eq14", "main-effects"
+  std::string start_level;  ///< "eq14+quadratic", "eq14", "main-effects", "fixed"
   Reduction reduction;      ///< start model, path, final model
   std::vector<double> observed;
   std::vector<std::string> notes;
@@ -70,6 +73,10 @@ struct AnalysisResults {
   const DesignAnalysis* design(const std::string& name) const;
 };
 
+/// Parses term names against the factor names; InputError for an unknown one.
+std::vector<Term> parse_terms(const std::vector<std::string>& names,
+                              const std::vector<std::string>& factor_names);
+
 /// The names listed in the design column of `table`, plus "full", in first-seen order.
 std::vector<std::string> design_names(const CsvTable& table, const AnalyzeOptions& options);
 
@@ -77,6 +84,6 @@ std::vector<std::string> design_names(const CsvTable& table, const AnalyzeOption
 AnalysisResults analyze(const CsvTable& table, const AnalyzeOptions& options);
 
 /// The analysis.json document (schema in docs/analysis.md).
-nlohmann::json to_json(const AnalysisResults& results);
+nlohmann::ordered_json to_json(const AnalysisResults& results);
 
 }  // namespace ft4dem::analysis

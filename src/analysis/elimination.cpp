@@ -39,26 +39,32 @@ std::vector<int> rank_by_norm(const OlsResults& fit, const std::vector<int>& col
 
 ReductionRule ReductionRule::parse(const std::string& text) {
   ReductionRule r;
-  if (text == "default" || text == "once") return r;
-  if (text == "rerank") {
-    r.rerank_each_step = true;
-  } else if (text == "first-rejection") {
-    r.stop_at_first_rejection = true;
-  } else if (text == "rerank+first-rejection") {
-    r.rerank_each_step = true;
-    r.stop_at_first_rejection = true;
-  } else {
-    throw InputError("rule '" + text +
-                     "': allowed are default, rerank, first-rejection, rerank+first-rejection");
+  if (text == "default") return r;
+  std::string rest = text;
+  while (!rest.empty()) {
+    const auto plus = rest.find('+');
+    const std::string part = rest.substr(0, plus);
+    rest = plus == std::string::npos ? "" : rest.substr(plus + 1);
+    if (part == "rerank") {
+      r.rerank_each_step = true;
+    } else if (part == "first-rejection") {
+      r.stop_at_first_rejection = true;
+    } else if (part == "cumulative") {
+      r.against_start = true;
+    } else {
+      throw InputError("rule '" + text +
+                       "': allowed are default or '+'-joined rerank, first-rejection, cumulative");
+    }
   }
   return r;
 }
 
 std::string ReductionRule::label() const {
-  if (rerank_each_step && stop_at_first_rejection) return "rerank+first-rejection";
-  if (rerank_each_step) return "rerank";
-  if (stop_at_first_rejection) return "first-rejection";
-  return "default";
+  std::string s;
+  if (rerank_each_step) s += "rerank";
+  if (stop_at_first_rejection) s += std::string(s.empty() ? "" : "+") + "first-rejection";
+  if (against_start) s += std::string(s.empty() ? "" : "+") + "cumulative";
+  return s.empty() ? "default" : s;
 }
 
 Reduction reduce(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
@@ -80,8 +86,12 @@ Reduction reduce(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
   while (accepted_any && current.size() > 1) {
     accepted_any = false;
     const long p = static_cast<long>(current.size());
-    const double df = static_cast<double>(n - p);
-    const double f_crit = f_quantile_upper(rule.alpha, 1.0, df);
+    const long p_start = static_cast<long>(names.size());
+    const long df1 = rule.against_start ? p_start - p + 1 : 1;
+    const long df2 = rule.against_start ? n - p_start : n - p;
+    const double sse_ref = rule.against_start ? red.start_fit.sse : cur_fit.sse;
+    const double f_crit = f_quantile_upper(rule.alpha, static_cast<double>(df1),
+                                           static_cast<double>(df2));
     for (int cand : ranking) {
       if (std::find(current.begin(), current.end(), cand) == current.end()) continue;
       std::vector<int> reduced;
@@ -94,8 +104,12 @@ Reduction reduce(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
       s.norm = rank_norm[static_cast<std::size_t>(cand)];
       s.p_before = p;
       s.f_crit = f_crit;
-      s.partial_f = cur_fit.sse > 0 ? (sse_red - cur_fit.sse) / (cur_fit.sse / df)
-                                    : (sse_red > 0 ? std::numeric_limits<double>::infinity() : 0);
+      s.df1 = df1;
+      s.df2 = df2;
+      s.partial_f = sse_ref > 0
+                        ? ((sse_red - sse_ref) / static_cast<double>(df1)) /
+                              (sse_ref / static_cast<double>(df2))
+                        : (sse_red > 0 ? std::numeric_limits<double>::infinity() : 0);
       s.accepted = s.partial_f < f_crit;
       red.steps.push_back(s);
       if (s.accepted) {

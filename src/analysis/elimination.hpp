@@ -16,8 +16,12 @@ namespace ft4dem::analysis {
 struct ReductionRule {
   bool rerank_each_step = false;         ///< re-rank by the current model's norms after each removal
   bool stop_at_first_rejection = false;  ///< stop as soon as one candidate is rejected
+  /// Test each reduced model against the starting model instead of the current one:
+  /// F = [(SSE_red - SSE_start)/(p_start - p_red)] / [SSE_start/(n - p_start)] against
+  /// F(1 - alpha; p_start - p_red, n - p_start). An option to explore the paper's full-BFE set.
+  bool against_start = false;
   double alpha = 0.05;
-  /// "default", "rerank", "first-rejection", "rerank+first-rejection".
+  /// "default" or '+'-joined options: "rerank", "first-rejection", "cumulative".
   static ReductionRule parse(const std::string& text);
   std::string label() const;
 };
@@ -30,6 +34,8 @@ struct EliminationStep {
   long p_before = 0;       ///< terms in the current model before the try
   double partial_f = 0;    ///< [(SSE_reduced - SSE_current)/1] / [SSE_current/(n - p_current)]
   double f_crit = 0;       ///< F(1 - alpha; 1, n - p_current)
+  long df1 = 1;            ///< numerator degrees of freedom (1 unless against_start)
+  long df2 = 0;            ///< denominator degrees of freedom
   bool accepted = false;
 };
 

@@ -37,6 +37,7 @@ struct Args {
   std::string rule = "default";
   std::string factors;
   std::string log10;
+  std::string terms;
   std::vector<std::string> columns;
   std::vector<std::string> rows;
   bool quadratic = false;
@@ -72,6 +73,7 @@ void run(const Args& a) {
     if (!found) throw InputError("--log10 " + name + ": not one of the factors");
   }
   o.responses = split_list(a.response);
+  o.terms = split_list(a.terms);
   for (const auto& c : a.columns) {
     const auto [name, column] = key_value(c, "--column");
     bool used = false;
@@ -143,8 +145,8 @@ void add_analyze_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--rule", args->rule,
                   "reduction rule: default (rank once, try next on rejection), rerank, "
-                  "first-rejection, rerank+first-rejection")
-      ->check(CLI::IsMember({"default", "rerank", "first-rejection", "rerank+first-rejection"}))
+                  "first-rejection, cumulative (test against the starting model), or options "
+                  "joined by '+'")
       ->capture_default_str();
   cmd->add_flag("--quadratic", args->quadratic, "add quadratic terms to the starting model");
   cmd->add_option("--factors", args->factors,
@@ -154,6 +156,8 @@ void add_analyze_command(CLI::App& app) {
                   "map a factor, response, point, status or designs to another column: NAME=COLUMN");
   cmd->add_option("--rows", args->rows,
                   "define a design by 1-based data row numbers: NAME=1,2,5,...");
+  cmd->add_option("--terms", args->terms,
+                  "fit exactly these terms, no reduction (e.g. mu_s,Y,k,mu_s*mu_r,Y*k)");
   cmd->add_flag("--no-pca", args->no_pca, "skip the PCA");
   cmd->add_flag("--quiet", args->quiet, "do not print the tables");
   cmd->callback([args] { run(*args); });
