@@ -65,8 +65,15 @@ int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, 
   for (std::size_t n = first + 1; n < out.size(); ++n) {
     for (std::size_t m = first; m < n; ++m) {
       const int s = out[m].triangle >= 0 ? out[m].triangle : ~out[m].triangle;
-      const Vec3 q = closest_point_on_triangle(out[n].point, mesh.vertex(s, 0), mesh.vertex(s, 1), mesh.vertex(s, 2));
-      if (norm2(q - out[n].point) <= tol2) {
+      const Vec3& p = out[n].point;
+      const Vec3 &a = mesh.vertex(s, 0), &b = mesh.vertex(s, 1), &c = mesh.vertex(s, 2);
+      // Cheap rejection: a point outside the triangle's (grown) box is not on it.
+      bool outside = false;
+      for (int d = 0; d < 3 && !outside; ++d)
+        outside = p[d] < std::min({a[d], b[d], c[d]}) - tol || p[d] > std::max({a[d], b[d], c[d]}) + tol;
+      if (outside) continue;
+      const Vec3 q = closest_point_on_triangle(p, a, b, c);
+      if (norm2(q - p) <= tol2) {
         out[n].triangle = ~out[n].triangle;
         break;
       }

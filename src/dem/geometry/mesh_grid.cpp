@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/geometry/mesh_contact.hpp"
+
 namespace ft4dem::dem {
 
 namespace {
@@ -118,6 +120,20 @@ void MeshGrid::candidates(const Vec3& center, double radius, std::vector<int>& o
         }
       }
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+}
+
+void MeshGrid::candidates_within(const TriangleMesh& mesh, const Vec3& center, double radius,
+                                 std::vector<int>& out) const {
+  const std::size_t first = out.size();
+  candidates(center, radius, out);
+  const double r2 = radius * radius;
+  std::size_t kept = first;
+  for (std::size_t n = first; n < out.size(); ++n) {
+    const int t = out[n];
+    const Vec3 q = closest_point_on_triangle(center, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
+    if (norm2(center - q) <= r2) out[kept++] = t;
+  }
+  out.resize(kept);
 }
 
 }  // namespace ft4dem::dem

@@ -19,6 +19,13 @@ class MeshGrid {
   /// comes within `radius` of `center` (mesh frame). Does not clear `out`.
   void candidates(const Vec3& center, double radius, std::vector<int>& out) const;
 
+  /// Like candidates(), then keeps only the triangles truly within `radius` of `center` (exact
+  /// point-triangle distance). For a Verlet list built with radius + skin: on a finely
+  /// triangulated blade it keeps tens of triangles per particle instead of the hundreds whose
+  /// bounding boxes pass, so the per-step contact cost hardly grows with the triangle count.
+  void candidates_within(const TriangleMesh& mesh, const Vec3& center, double radius,
+                         std::vector<int>& out) const;
+
   double cell_size() const { return cell_; }
   std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
 
