@@ -291,3 +291,34 @@ TEST(DoeRunner, BadInputExitsTwoWithTheKey) {
   EXPECT_NE(read_text(dir + "/out/results.csv").find("cannot execute the point runner"),
             std::string::npos);
 }
+
+TEST(DoeRunner, DesignFromFullStudyCopiesTheSelectedResults) {
+  const std::string& ref = reference();
+  const std::string dir = ROOT + "/reference";
+  write(dir + "/half.toml",
+        "base = \"base.toml\"\n[design]\ntype = \"fractional\"\nfraction = 1\ncenter_points = 1\n"
+        "[[factors]]\nname = \"mu_s\"\nkey = \"interactions[0].friction\"\nlow = 0.05\nhigh = 0.5\n"
+        "[[factors]]\nname = \"e_p\"\nkey = \"interactions[0].restitution\"\nlow = 0.05\nhigh = 0.85\n"
+        "[[factors]]\nname = \"Y\"\nkey = \"materials.particle.youngs_modulus\"\nlow = 2e7\n"
+        "high = 2e11\nscale = \"log\"\nunit = \"Pa\"\n");
+  ASSERT_EQ(run({FT4DEM_EXE, "design", dir + "/half.toml", "--out", dir + "/half", "--from",
+                 dir + "/out"},
+                {}, dir + "/half_log.txt"),
+            0)
+      << read_text(dir + "/half_log.txt");
+  // I = ABC: full-design rows 2, 3, 5, 8, then the first centre point (9).
+  const std::string half = read_text(dir + "/half/results.csv");
+  std::map<int, std::string> ref_rows;
+  std::istringstream in(ref);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])))
+      ref_rows[std::stoi(line)] = line.substr(line.find(','));
+  const std::vector<int> source = {2, 3, 5, 8, 9};
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    std::string row = std::to_string(i + 1);
+    row.append(ref_rows[source[i]]);
+    EXPECT_NE(half.find(row.append("\n")), std::string::npos) << half;
+  }
+  EXPECT_NE(read_text(dir + "/half/design.csv").find(",seed,center,source_point\n"),
+            std::string::npos);
+}
