@@ -274,6 +274,9 @@ void write_outputs(const AnalysisResults& r, const std::string& dir) {
           scores << key << d.rows[i] << "," << csv_cell(d.points[i]) << "," << c + 1 << ","
                  << g17(p.scores[i][c]) << "\n";
     }
+  const auto tables = paper_tables(r);  // one per response, in the first design's order
+  for (std::size_t i = 0; i < tables.size(); ++i)
+    write("paper_table_" + r.designs.front().responses[i].name + ".csv", render_csv(tables[i]));
   write("models.csv", models.str());
   write("terms.csv", terms.str());
   write("elimination.csv", elim.str());

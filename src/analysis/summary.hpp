@@ -33,7 +33,8 @@ std::string render_text(const SummaryTable& table);
 std::string render_csv(const SummaryTable& table);
 
 /// Writes DIR/analysis.json, DIR/tables.txt and the CSV tables (models.csv, terms.csv,
-/// elimination.csv, fits.csv, pca_loadings.csv, pca_scores.csv); creates DIR.
+/// elimination.csv, fits.csv, pca_loadings.csv, pca_scores.csv, paper_table_<response>.csv
+/// in the layout of Tables 4-5); creates DIR.
 void write_outputs(const AnalysisResults& results, const std::string& dir);
 /// Everything render_text prints for the whole analysis (what `ft4dem analyze` shows).
 std::string render_all_text(const AnalysisResults& results);
