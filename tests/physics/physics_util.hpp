@@ -29,6 +29,7 @@ inline Material alumina() { return {"alumina", 3.8e11, 0.23, 4000.0}; }  // alum
 inline Material cast_iron() { return {"cast_iron", 1.0e11, 0.25, 7000.0}; }
 inline Material al_alloy() { return {"al_alloy", 7.0e10, 0.33, 2700.0}; }
 inline Material nylon() { return {"nylon", 2.5e9, 0.40, 1000.0}; }
+inline Material magnesium() { return {"magnesium", 4.5e10, 0.35, 1800.0}; }  // typical Mg alloy
 /// A wall that does not deform: 1/Y* and 1/G* get no contribution from it.
 inline Material rigid() { return {"rigid", 1.0e30, 0.25, 1.0e30}; }
 /// A soft material for the slow (gravity-driven) tests, so the time step is large.
