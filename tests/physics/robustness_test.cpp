@@ -1,0 +1,207 @@
+// Determinism across thread counts, instability diagnosis, and scene input errors.
+#include <omp.h>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <sstream>
+
+#include "core/rng.hpp"
+#include "dem/geometry/mesh_grid.hpp"
+#include "dem/scene.hpp"
+#include "physics_util.hpp"
+
+namespace ft4dem::physics_test {
+namespace {
+
+struct Snapshot {
+  std::vector<Vec3> x, v, w;
+  Vec3 load_f, load_t;
+};
+
+Snapshot settle(int threads) {
+  const Material mat = soft();
+  const double r = 1e-3;
+  SimulationOptions opt;
+  opt.threads = threads;
+  Simulation sim = make_sim(0.1 * dem::rayleigh_time(r, mat), {0, 0, -9.81}, opt, 0.05);
+  const int ms = sim.add_material(mat);
+  sim.set_interaction(ms, ms, interaction(0.6, 0.4, 0.1, dem::RollingModel::cdt, 2e4));
+  const double side = 0.046;
+  sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
+  for (int a = 0; a < 2; ++a) {
+    Vec3 n{};
+    n[a] = 1;
+    sim.add_wall(plane_wall("lo" + std::to_string(a), ms, {0, 0, 0}, n));
+    sim.add_wall(plane_wall("hi" + std::to_string(a), ms, {side, side, side}, -n));
+  }
+  // A rotating paddle through the lower part of the bed.
+  Wall paddle;
+  paddle.name = "paddle";
+  paddle.type = WallType::mesh;
+  paddle.material = ms;
+  for (int k = 0; k < 8; ++k)
+    paddle.mesh.vertices.push_back({(k & 1) ? 0.015 : -0.015, (k & 2) ? 0.0022 : -0.0022, (k & 4) ? 0.008 : 0.003});
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
+    paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
+  }
+  paddle.grid = dem::MeshGrid(paddle.mesh, 2e-3);
+  paddle.motion.origin0 = {side / 2, side / 2, 0};
+  paddle.motion.segments.push_back({0.0, 1.0, {}, 100.0});
+  const int kp = sim.add_wall(std::move(paddle));
+  // 5000 spheres (> the 4096 below which loops run serially) on a jittered lattice, avoiding the
+  // paddle's swept cylinder.
+  Rng rng(11);
+  int placed = 0;
+  for (int k = 0; k < 20 && placed < 5000; ++k)
+    for (int j = 0; j < 20 && placed < 5000; ++j)
+      for (int i = 0; i < 20 && placed < 5000; ++i) {
+        const Vec3 x{(i + 0.5) * 2.3e-3, (j + 0.5) * 2.3e-3, 1.2e-3 + k * 2.3e-3};
+        // Not inside the paddle (box +-15 x +-2.2 x 3..8 mm about the centre) or touching it.
+        if (x.z < 0.0093 && x.z > 0.0017 && std::fabs(x.x - side / 2) < 0.0162 &&
+            std::fabs(x.y - side / 2) < 0.0033)
+          continue;
+        sim.add_particle(ms, rng.uniform(0.8e-3, 1.0e-3),
+                         x + Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0},
+                         Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.2);
+        ++placed;
+      }
+  EXPECT_EQ(placed, 5000);
+  sim.run(150);
+  return {sim.particles().x, sim.particles().v, sim.particles().w, sim.wall_load(kp).force,
+          sim.wall_load(kp).torque};
+}
+
+bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+// The same scene (5000 spheres settling in a box with friction, CDT rolling friction, SJKR
+// cohesion and a rotating paddle mesh) gives bitwise-identical positions, velocities, spins
+// and paddle loads with 1 and 2 OpenMP threads.
+TEST(PhysicsDeterminism, OneAndTwoThreadsBitwiseIdentical) {
+  const int saved = omp_get_max_threads();
+  const Snapshot one = settle(1);
+  const Snapshot two = settle(2);
+  omp_set_num_threads(saved);
+  EXPECT_TRUE(bitwise_equal(one.x, two.x));
+  EXPECT_TRUE(bitwise_equal(one.v, two.v));
+  EXPECT_TRUE(bitwise_equal(one.w, two.w));
+  EXPECT_TRUE(one.load_f == two.load_f);
+  EXPECT_TRUE(one.load_t == two.load_t);
+  EXPECT_GT(norm(one.load_t), 0.0) << "the paddle must touch spheres";
+}
+
+// Far too large a time step for the stiffness: two glass spheres at 10 m/s with dt = 20 x the
+// Rayleigh time overlap deeply within a step; the run stops with a SimulationError naming the
+// particles, the time, and the likely cause.
+TEST(PhysicsInstability, TooLargeTimeStepIsDiagnosed) {
+  const Material mat = glass();
+  Simulation sim = make_sim(1.0, {}, {}, 0.05);
+  const int ms = sim.add_material(mat);
+  sim.set_interaction(ms, ms, interaction(0.9));
+  sim.add_particle(ms, 1e-3, {-1.05e-3, 0, 0}, {10, 0, 0});
+  sim.add_particle(ms, 1e-3, {1.05e-3, 0, 0}, {-10, 0, 0});
+  sim.set_time_step(20 * sim.rayleigh_time_step(1.0));
+  const std::string msg = error_of<SimulationError>([&] { sim.run(100); });
+  ASSERT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("particle"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("time step is too large"), std::string::npos) << msg;
+}
+
+// A particle leaving the domain stops the run, naming it, where and when.
+TEST(PhysicsInstability, ParticleLeavingDomainIsDiagnosed) {
+  const Material mat = glass();
+  Simulation sim = make_sim(1e-5, {}, {}, 0.05);
+  const int ms = sim.add_material(mat);
+  sim.set_interaction(ms, ms, interaction(0.9));
+  sim.add_particle(ms, 1e-3, {0, 0, 0}, {0, 0, 0});
+  sim.add_particle(ms, 1e-3, {0.01, 0, 0}, {100, 0, 0});
+  const std::string msg = error_of<SimulationError>([&] { sim.run(1000); });
+  ASSERT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("particle 1 left the simulation domain"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
+}
+
+const char* SCENE = R"([simulation]
+duration = 1.0e-4
+time_step = 1.0e-7
+output_interval = 1.0e-5
+gravity = [0.0, 0.0, -9.81]
+[materials.glass]
+youngs_modulus = 4.8e10
+poisson_ratio = 0.2
+density = 2800.0
+[[interactions]]
+materials = ["glass", "glass"]
+restitution = 0.9
+friction = 0.3
+[[particles]]
+material = "glass"
+radius = 0.001
+position = [0.0, 0.0, 0.002]
+[[walls]]
+name = "floor"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+)";
+
+std::string scene_error(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = SCENE;
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "test bug: '" + from + "' not in the scene";
+  text.replace(at, from.size(), to);
+  const std::string path = write_file(name, text);
+  return error_of<InputError>([&] {
+    dem::SceneRun run;
+    dem::load_scene(path, run, 1);
+  });
+}
+
+/// Line (1-based) of the first line of the scene text that starts with `key` after replacement.
+int line_of(const std::string& text, const std::string& needle) {
+  int line = 1;
+  for (std::size_t k = 0; k < text.find(needle); ++k) line += text[k] == '\n';
+  return line;
+}
+
+// Scene input errors name the file, the line and the key.
+TEST(PhysicsSceneInput, ErrorsNameFileLineAndKey) {
+  struct Case {
+    std::string name, from, to, key;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key.toml", "friction = 0.3", "frictoin = 0.3", "frictoin"},
+      {"missing_key.toml", "restitution = 0.9\n", "", "restitution"},
+      {"restitution_zero.toml", "restitution = 0.9", "restitution = 0.0", "restitution"},
+      {"restitution_high.toml", "restitution = 0.9", "restitution = 1.5", "restitution"},
+      {"negative_friction.toml", "friction = 0.3", "friction = -0.1", "friction"},
+      {"inside_wall.toml", "position = [0.0, 0.0, 0.002]", "position = [0.0, 0.0, 0.0005]", "position"},
+  };
+  ASSERT_TRUE(scene_error("valid.toml", "friction", "friction").empty()) << "the base scene is valid";
+  for (const Case& c : cases) {
+    const std::string msg = scene_error(c.name, c.from, c.to);
+    SCOPED_TRACE(c.name + ": " + msg);
+    ASSERT_FALSE(msg.empty());
+    EXPECT_NE(msg.find(c.key), std::string::npos);
+    EXPECT_NE(msg.find(c.name), std::string::npos) << "names the file";
+    if (!c.to.empty()) {
+      std::string text = SCENE;
+      text.replace(text.find(c.from), c.from.size(), c.to);
+      const std::string loc = c.name + ":" + std::to_string(line_of(text, c.to));
+      EXPECT_NE(msg.find(loc), std::string::npos) << "names the line " << loc;
+    } else {
+      // A missing key is reported at its table: the [[interactions]] header line (9).
+      EXPECT_NE(msg.find(c.name + ":"), std::string::npos);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ft4dem::physics_test
