@@ -1,5 +1,5 @@
 // ft4dem command line: thin; parses arguments, calls the library, maps errors to exit codes.
-//   0 success, 1 internal error, 2 bad input, 3 simulation failed.
+//   0 success, 1 internal error, 2 bad input, 3 simulation failed, 4 interrupted (resumable).
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   } catch (const ft4dem::SimulationError& e) {
     std::cerr << "ft4dem: simulation failed: " << e.what() << "\n";
     return 3;
+  } catch (const ft4dem::Interrupted& e) {
+    std::cerr << "ft4dem: " << e.what() << "\n";
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "ft4dem: internal error: " << e.what() << "\n";
     return 1;

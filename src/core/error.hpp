@@ -17,6 +17,12 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped on request (SIGTERM, SIGINT) after saving a checkpoint. Exit code 4.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Builds "file:line: key: message" with the parts that are known.
 inline std::string where(const std::string& file, long line, const std::string& key) {
   std::string s = file;

@@ -287,7 +287,7 @@ void Simulation::rebuild() {
         cand.clear();
         if (pb.x > lo.x - reach && pb.y > lo.y - reach && pb.z > lo.z - reach &&
             pb.x < hi.x + reach && pb.y < hi.y + reach && pb.z < hi.z + reach)
-          w.grid.candidates(pb, reach, cand);
+          w.grid.candidates_within(w.mesh, pb, reach, cand);
         counts[ch].push_back(static_cast<int>(cand.size()));
         items[ch].insert(items[ch].end(), cand.begin(), cand.end());
       }

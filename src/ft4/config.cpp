@@ -1,0 +1,301 @@
+#include "ft4/config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "dem/scene.hpp"
+#include "io/config.hpp"
+
+namespace ft4dem::ft4 {
+
+int Ft4Config::material_index(const std::string& name) const {
+  for (std::size_t k = 0; k < materials.size(); ++k)
+    if (materials[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+Ft4Config read_ft4_config(const std::string& path) {
+  const toml::table doc = io::parse_toml_file(path);
+  return read_ft4_config(doc, path);
+}
+
+Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
+  Ft4Config c;
+  c.file = path;
+  io::ConfigTable root(doc, path, "");
+
+  if (auto s = root.optional_table("simulation")) {
+    const bool has_dt = s->has("time_step");
+    c.time_step = s->get_double("time_step", 0.0);
+    if (has_dt) s->require(c.time_step > 0.0, "time_step", "must be > 0 s");
+    c.time_step_fraction = s->get_double("time_step_fraction", c.time_step_fraction);
+    s->require(!(has_dt && s->has("time_step_fraction")), "time_step",
+               "give time_step or time_step_fraction, not both");
+    s->require(c.time_step_fraction > 0.0 && c.time_step_fraction <= 1.0, "time_step_fraction",
+               "must be in (0, 1]");
+    c.gravity = s->get_vec3("gravity", c.gravity);
+    dem::read_law_options(*s, c.sim);
+    s->finish();
+  }
+
+  io::ConfigTable mats = root.table("materials");
+  for (const std::string& name : mats.keys()) {
+    io::ConfigTable m = mats.table(name);
+    dem::Material mat;
+    mat.name = name;
+    mat.youngs_modulus = m.get_double("youngs_modulus");
+    m.require(mat.youngs_modulus > 0.0, "youngs_modulus", "must be > 0 Pa");
+    mat.poisson_ratio = m.get_double("poisson_ratio");
+    m.require(mat.poisson_ratio > -1.0 && mat.poisson_ratio < 0.5, "poisson_ratio",
+              "must be in (-1, 0.5)");
+    mat.density = m.get_double("density");
+    m.require(mat.density > 0.0, "density", "must be > 0 kg/m3");
+    m.finish();
+    c.materials.push_back(mat);
+  }
+  mats.finish();
+
+  for (io::ConfigTable& it : root.tables("interactions")) {
+    InteractionEntry e;
+    const auto names = it.get_strings("materials");
+    it.require(names.size() == 2, "materials", "must name two materials");
+    for (const auto& n : names)
+      it.require(c.material_index(n) >= 0, "materials", "\"" + n + "\" is not a [materials] entry");
+    e.a = names[0];
+    e.b = names[1];
+    for (const auto& o : c.interactions)
+      it.require(!((o.a == e.a && o.b == e.b) || (o.a == e.b && o.b == e.a)), "materials",
+                 "this pair already has an interaction");
+    auto& in = e.params;
+    in.restitution = it.get_double("restitution");
+    it.require(in.restitution > 0.0 && in.restitution <= 1.0, "restitution", "must be in (0, 1]");
+    in.friction = it.get_double("friction", 0.0);
+    it.require(in.friction >= 0.0, "friction", "must be >= 0");
+    in.rolling_friction = it.get_double("rolling_friction", 0.0);
+    it.require(in.rolling_friction >= 0.0, "rolling_friction", "must be >= 0");
+    const std::string model = it.get_choice("rolling_model", {"cdt", "epsd", "none"}, "cdt");
+    in.rolling_model = model == "cdt"    ? dem::RollingModel::cdt
+                       : model == "epsd" ? dem::RollingModel::epsd
+                                         : dem::RollingModel::none;
+    in.cohesion_energy_density = it.get_double("cohesion_energy_density", 0.0);
+    it.require(in.cohesion_energy_density >= 0.0, "cohesion_energy_density", "must be >= 0 J/m3");
+    it.finish();
+    c.interactions.push_back(e);
+  }
+
+  if (auto v = root.optional_table("vessel")) {
+    c.vessel_diameter = v->get_double("diameter", c.vessel_diameter);
+    v->require(c.vessel_diameter > 0.0, "diameter", "must be > 0 m");
+    c.vessel_height = v->get_double("height", c.vessel_height);
+    v->require(c.vessel_height > 0.0, "height", "must be > 0 m");
+    c.vessel_material = v->get_string("material", c.vessel_material);
+    v->finish();
+  }
+  {
+    io::ConfigTable b = root.table("bed");
+    c.bed_material = b.get_string("material", c.bed_material);
+    if (b.has("diameter")) {
+      b.require(!b.has("diameter_min") && !b.has("diameter_max"), "diameter",
+                "give diameter, or diameter_min and diameter_max, not both");
+      c.diameter_min = c.diameter_max = b.get_double("diameter");
+    } else {
+      c.diameter_min = b.get_double("diameter_min");
+      c.diameter_max = b.get_double("diameter_max");
+    }
+    b.require(c.diameter_min > 0.0 && c.diameter_max >= c.diameter_min, "diameter",
+              "must be > 0 m (and diameter_min <= diameter_max)");
+    const bool has_count = b.has("count"), has_height = b.has("target_height");
+    b.require(has_count != has_height, "count", "give count or target_height (one of them)");
+    c.count = b.get_int("count", 0);
+    if (has_count) b.require(c.count > 0, "count", "must be > 0");
+    c.target_height = b.get_double("target_height", 0.0);
+    if (has_height) b.require(c.target_height > 0.0, "target_height", "must be > 0 m");
+    c.solid_fraction_estimate = b.get_double("solid_fraction_estimate", c.solid_fraction_estimate);
+    b.require(c.solid_fraction_estimate > 0.1 && c.solid_fraction_estimate < 0.75,
+              "solid_fraction_estimate", "must be in (0.1, 0.75)");
+    c.seed = b.get_int("seed", c.seed);
+    c.settle_speed = b.get_double("settle_speed", c.settle_speed);
+    b.require(c.settle_speed > 0.0, "settle_speed", "must be > 0 m/s");
+    c.settle_time_min = b.get_double("settle_time_min", c.settle_time_min);
+    c.settle_time_max = b.get_double("settle_time_max", c.settle_time_max);
+    b.require(c.settle_time_min >= 0.0 && c.settle_time_max >= c.settle_time_min, "settle_time_max",
+              "must be >= settle_time_min >= 0 s");
+    c.split = b.get_bool("split", c.split);
+    c.split_height = b.get_double("split_height", c.split_height);
+    b.require(c.split_height > 0.0, "split_height", "must be > 0 m");
+    c.bed_save = b.get_string("save", "");
+    c.bed_load = b.get_string("load", "");
+    b.finish();
+  }
+  if (auto b = root.optional_table("blade")) {
+    c.blade_material = b->get_string("material", c.blade_material);
+    c.blade_stl = b->get_string("stl", "");
+    c.blade_stl_scale = b->get_double("scale", 1.0);
+    b->require(c.blade_stl_scale > 0.0, "scale", "must be > 0 (0.001 for an STL in mm)");
+    c.blade_stl_translate = b->get_vec3("translate", {});
+    c.blade_stl_rotate_axis = b->get_vec3("rotate_axis", {0.0, 0.0, 1.0});
+    b->require(norm(c.blade_stl_rotate_axis) > 0.0, "rotate_axis", "must be a non-zero vector");
+    c.blade_stl_rotate_angle = b->get_double("rotate_angle", 0.0);
+    c.blade_resolution = b->get_choice("resolution", {"coarse", "fine"}, "coarse");
+    if (c.blade_resolution == "fine") c.blade = BladeParams::fine();
+    c.blade.diameter = b->get_double("diameter", c.blade.diameter);
+    b->require(c.blade.diameter > 0.0 && c.blade.diameter < c.vessel_diameter, "diameter",
+               "must be > 0 m and smaller than the vessel");
+    c.blade.thickness = b->get_double("thickness", c.blade.thickness);
+    c.blade.shaft_diameter = b->get_double("shaft_diameter", c.blade.shaft_diameter);
+    c.blade_clearance = b->get_double("clearance", c.blade_clearance);
+    b->require(c.blade_clearance >= 0.0, "clearance", "must be >= 0 m");
+    b->finish();
+  }
+  {
+    double tip = 0.1, helix = 5.0, stroke = 4.5;
+    bool conditioning = false;
+    std::optional<io::ConfigTable> p = root.optional_table("protocol");
+    if (p) {
+      tip = p->get_double("tip_speed", tip);
+      p->require(tip > 0.0, "tip_speed", "must be > 0 m/s");
+      helix = p->get_double("helix_angle_deg", helix);
+      p->require(helix > 0.0 && helix < 90.0, "helix_angle_deg", "must be in (0, 90) deg");
+      stroke = p->get_double("stroke_duration", stroke);
+      p->require(stroke > 0.0, "stroke_duration", "must be > 0 s");
+      conditioning = p->get_bool("conditioning", conditioning);
+      for (io::ConfigTable& s : p->tables("stages")) {
+        Stage st;
+        st.name = s.get_string("name");
+        const std::string dir = s.get_choice("direction", {"down", "up"}, "down");
+        st.direction = dir == "down" ? -1 : 1;
+        st.helix_angle_deg = s.get_double("helix_angle_deg");
+        s.require(st.helix_angle_deg != 0.0 && std::fabs(st.helix_angle_deg) < 90.0,
+                  "helix_angle_deg", "must be non-zero and within (-90, 90) deg");
+        st.tip_speed = s.get_double("tip_speed", tip);
+        s.require(st.tip_speed > 0.0, "tip_speed", "must be > 0 m/s");
+        st.duration = s.get_double("duration");
+        s.require(st.duration > 0.0, "duration", "must be > 0 s");
+        st.record = s.get_string("record", "");
+        s.finish();
+        c.stages.push_back(st);
+      }
+      p->require(c.stages.empty() || !conditioning, "conditioning",
+                 "with [[protocol.stages]] list the conditioning strokes as stages");
+      p->finish();
+    }
+    if (c.stages.empty()) {
+      if (conditioning) {
+        c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, ""});
+        c.stages.push_back({"conditioning_up", 1, -helix, tip, stroke, ""});
+      }
+      c.stages.push_back({"test_down", -1, helix, tip, stroke, "BFE"});
+      c.stages.push_back({"test_up", 1, -helix, tip, stroke, "SE"});
+    }
+  }
+  if (auto o = root.optional_table("output")) {
+    c.trace_interval = o->get_double("trace_interval", c.trace_interval);
+    o->require(c.trace_interval > 0.0, "trace_interval", "must be > 0 s");
+    c.vtk_interval = o->get_double("vtk_interval", c.vtk_interval);
+    o->require(c.vtk_interval >= 0.0, "vtk_interval", "must be >= 0 s (0 = none)");
+    c.checkpoint_interval = o->get_double("checkpoint_interval", c.checkpoint_interval);
+    o->require(c.checkpoint_interval >= 0.0, "checkpoint_interval", "must be >= 0 s (0 = none)");
+    o->finish();
+  }
+  root.finish();
+
+  // Cross-checks: the named materials exist and every pair that touches has an interaction.
+  for (const auto& [key, name] : {std::pair{"bed.material", c.bed_material},
+                                  std::pair{"vessel.material", c.vessel_material},
+                                  std::pair{"blade.material", c.blade_material}})
+    if (c.material_index(name) < 0)
+      throw InputError(path + ": " + key + ": \"" + name + "\" is not a [materials] entry");
+  auto has_pair = [&](const std::string& a, const std::string& b) {
+    for (const auto& e : c.interactions)
+      if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) return true;
+    return false;
+  };
+  for (const std::string& other : {c.bed_material, c.vessel_material, c.blade_material})
+    if (!has_pair(c.bed_material, other))
+      throw InputError(path + ": interactions: no [[interactions]] entry for materials \"" +
+                       c.bed_material + "\" and \"" + other + "\"");
+  return c;
+}
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  std::string t = s.str();
+  if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+  return t;
+}
+std::string vec(const Vec3& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+std::string str(const std::string& s) { return "\"" + s + "\""; }
+const char* boolean(bool b) { return b ? "true" : "false"; }
+}  // namespace
+
+std::string resolved_toml(const Ft4Config& c) {
+  std::ostringstream o;
+  o << "# ft4dem run configuration, resolved: every default filled in. SI units.\n\n";
+  o << "[simulation]\n";
+  if (c.time_step > 0.0) o << "time_step = " << num(c.time_step) << "  # s\n";
+  else o << "time_step_fraction = " << num(c.time_step_fraction) << "  # of the Rayleigh time\n";
+  o << "gravity = " << vec(c.gravity) << "  # m/s2\n"
+    << "skin = " << num(c.sim.skin) << "  # m, 0 = half the smallest radius\n"
+    << "max_overlap_fraction = " << num(c.sim.max_overlap_fraction) << "\n"
+    << "clamp_normal_force = " << boolean(c.sim.law.clamp_normal) << "\n"
+    << "cdt_stop_limit = " << boolean(c.sim.law.cdt_stop_limit) << "\n"
+    << "tangential_reduce = " << boolean(c.sim.law.tangential_reduce) << "\n"
+    << "rolling_reaction_on_walls = " << boolean(c.sim.rolling_reaction_on_walls) << "\n\n";
+  for (const auto& m : c.materials)
+    o << "[materials." << m.name << "]\nyoungs_modulus = " << num(m.youngs_modulus)
+      << "  # Pa\npoisson_ratio = " << num(m.poisson_ratio) << "\ndensity = " << num(m.density)
+      << "  # kg/m3\n\n";
+  for (const auto& e : c.interactions) {
+    const auto& in = e.params;
+    o << "[[interactions]]\nmaterials = [" << str(e.a) << ", " << str(e.b) << "]\n"
+      << "restitution = " << num(in.restitution) << "\nfriction = " << num(in.friction)
+      << "\nrolling_friction = " << num(in.rolling_friction) << "\nrolling_model = "
+      << str(in.rolling_model == dem::RollingModel::cdt    ? "cdt"
+             : in.rolling_model == dem::RollingModel::epsd ? "epsd"
+                                                           : "none")
+      << "\ncohesion_energy_density = " << num(in.cohesion_energy_density) << "  # J/m3\n\n";
+  }
+  o << "[vessel]\ndiameter = " << num(c.vessel_diameter) << "  # m\nheight = "
+    << num(c.vessel_height) << "  # m\nmaterial = " << str(c.vessel_material) << "\n\n";
+  o << "[bed]\nmaterial = " << str(c.bed_material) << "\n";
+  if (c.diameter_min == c.diameter_max) o << "diameter = " << num(c.diameter_min) << "  # m\n";
+  else
+    o << "diameter_min = " << num(c.diameter_min) << "  # m\ndiameter_max = "
+      << num(c.diameter_max) << "  # m\n";
+  if (c.target_height > 0.0)
+    o << "target_height = " << num(c.target_height) << "  # m\nsolid_fraction_estimate = "
+      << num(c.solid_fraction_estimate) << "\n";
+  else o << "count = " << c.count << "\n";
+  o << "seed = " << c.seed << "\nsettle_speed = " << num(c.settle_speed)
+    << "  # m/s\nsettle_time_min = " << num(c.settle_time_min) << "  # s\nsettle_time_max = "
+    << num(c.settle_time_max) << "  # s\nsplit = " << boolean(c.split)
+    << "\nsplit_height = " << num(c.split_height) << "  # m\n";
+  if (!c.bed_save.empty()) o << "save = " << str(c.bed_save) << "\n";
+  if (!c.bed_load.empty()) o << "load = " << str(c.bed_load) << "\n";
+  o << "\n[blade]\nmaterial = " << str(c.blade_material) << "\n";
+  if (!c.blade_stl.empty())
+    o << "stl = " << str(c.blade_stl) << "\nscale = " << num(c.blade_stl_scale)
+      << "\ntranslate = " << vec(c.blade_stl_translate) << "  # m\nrotate_axis = "
+      << vec(c.blade_stl_rotate_axis) << "\nrotate_angle = " << num(c.blade_stl_rotate_angle)
+      << "  # rad\n";
+  else o << "resolution = " << str(c.blade_resolution) << "\n";
+  o << "diameter = " << num(c.blade.diameter) << "  # m\nthickness = " << num(c.blade.thickness)
+    << "  # m\nshaft_diameter = " << num(c.blade.shaft_diameter) << "  # m\nclearance = "
+    << num(c.blade_clearance) << "  # m\n\n";
+  o << "[protocol]\n";
+  for (const auto& s : c.stages)
+    o << "[[protocol.stages]]\nname = " << str(s.name) << "\ndirection = "
+      << str(s.direction < 0 ? "down" : "up") << "\nhelix_angle_deg = " << num(s.helix_angle_deg)
+      << "  # > 0 anticlockwise seen from above\ntip_speed = " << num(s.tip_speed)
+      << "  # m/s\nduration = " << num(s.duration) << "  # s\nrecord = " << str(s.record)
+      << "\n";
+  o << "\n[output]\ntrace_interval = " << num(c.trace_interval) << "  # s\nvtk_interval = "
+    << num(c.vtk_interval) << "  # s\ncheckpoint_interval = " << num(c.checkpoint_interval)
+    << "  # s of wall time\n";
+  return o.str();
+}
+
+}  // namespace ft4dem::ft4

@@ -1,0 +1,88 @@
+#pragma once
+/// The configuration of one virtual FT4 run (`ft4dem run CONFIG.toml`): materials and
+/// interactions (Table 1), vessel, bed, blade, test protocol and output. Every key is checked;
+/// unknown keys are errors; resolved() gives the configuration with every default filled in.
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "dem/material.hpp"
+#include "dem/simulation.hpp"
+#include "ft4/blade.hpp"
+
+namespace ft4dem::ft4 {
+
+struct InteractionEntry {
+  std::string a, b;
+  dem::Interaction params;
+};
+
+/// One stroke of the blade: constant tip speed along a helix.
+struct Stage {
+  std::string name;             ///< e.g. "test_down"
+  int direction = -1;           ///< -1 down, +1 up
+  double helix_angle_deg = 5.0; ///< > 0 anticlockwise seen from above, < 0 clockwise
+  double tip_speed = 0.1;       ///< m/s along the helix at the blade tip
+  double duration = 4.5;        ///< s
+  std::string record;           ///< "BFE", "SE" or "" (the summary key of this stroke's energy)
+};
+
+struct Ft4Config {
+  std::string file;  ///< where it was read from (for messages and relative paths)
+  // [simulation]
+  double time_step = 0.0;            ///< s; 0 = time_step_fraction of the Rayleigh time
+  double time_step_fraction = 0.1;
+  Vec3 gravity{0.0, 0.0, -9.81};
+  dem::SimulationOptions sim;        ///< law switches, skin, overlap limit
+  // [materials], [[interactions]]
+  std::vector<dem::Material> materials;
+  std::vector<InteractionEntry> interactions;
+  // [vessel]
+  double vessel_diameter = 0.05;     ///< m (inside)
+  double vessel_height = 0.09;       ///< m
+  std::string vessel_material = "vessel";
+  // [bed]
+  std::string bed_material = "particle";
+  double diameter_min = 0.004, diameter_max = 0.004;  ///< m; equal for one size
+  long count = 1700;                 ///< spheres inserted (0: from target_height)
+  double target_height = 0.0;        ///< m; > 0: insert enough to reach it after settling
+  double solid_fraction_estimate = 0.58;  ///< used with target_height
+  long seed = 1;
+  double settle_speed = 0.005;       ///< m/s: settled when kinetic energy < 1/2 M v^2
+  double settle_time_min = 0.1;      ///< s
+  double settle_time_max = 1.5;      ///< s
+  bool split = true;
+  double split_height = 0.05;        ///< m, the bed height after the split
+  std::string bed_save;              ///< path to save the prepared bed ("" none)
+  std::string bed_load;              ///< path of a prepared bed to reuse ("" prepare)
+  // [blade]
+  std::string blade_material = "blade";
+  std::string blade_stl;             ///< "" = generated from blade parameters
+  double blade_stl_scale = 1.0;
+  Vec3 blade_stl_translate{};
+  Vec3 blade_stl_rotate_axis{0.0, 0.0, 1.0};
+  double blade_stl_rotate_angle = 0.0;  ///< rad
+  BladeParams blade;
+  std::string blade_resolution = "coarse";  ///< "coarse" (~1k triangles) or "fine" (~10k)
+  double blade_clearance = 0.001;    ///< m between the blade's lowest point and the bed top
+  // [protocol]
+  std::vector<Stage> stages;
+  // [output]
+  double trace_interval = 1e-3;      ///< s
+  double vtk_interval = 0.5;         ///< s of simulated time; 0 = no VTK
+  double checkpoint_interval = 60.0; ///< s of wall time; 0 = no checkpoints
+
+  int material_index(const std::string& name) const;
+  double blade_radius() const { return 0.5 * blade.diameter; }
+};
+
+/// Reads and checks a run configuration.
+Ft4Config read_ft4_config(const std::string& path);
+/// Reads from an already parsed TOML table (the study runner overrides values in the tree).
+Ft4Config read_ft4_config(const toml::table& doc, const std::string& path);
+
+/// The configuration as TOML with every default filled in (units in comments).
+std::string resolved_toml(const Ft4Config& c);
+
+}  // namespace ft4dem::ft4

@@ -1,0 +1,26 @@
+#pragma once
+/// Legacy VTK (ASCII POLYDATA) writers that ParaView and VTK's readers open: particles as points
+/// with radius, id and velocity arrays (use ParaView's Glyph filter, scale by radius), and
+/// triangle meshes. Coordinates in m.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace ft4dem::io {
+
+/// Writes particles; time (s) is stored as field data TIME.
+void write_vtk_particles(const std::string& path, double time, const std::vector<long>& id,
+                         const std::vector<Vec3>& x, const std::vector<double>& radius,
+                         const std::vector<Vec3>& v, const std::vector<Vec3>& w);
+
+/// Writes a triangle mesh (world coordinates).
+void write_vtk_mesh(const std::string& path, double time, const std::vector<Vec3>& vertices,
+                    const std::vector<std::array<int, 3>>& triangles);
+
+/// Writes `text` to `path` atomically (temporary file, then rename), so readers and a later
+/// resume never see a half-written file.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+}  // namespace ft4dem::io
