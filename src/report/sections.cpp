@@ -484,17 +484,19 @@ void add_findings(HtmlPage& page, const AnalysisView& v, const std::vector<Alias
                   ". An aliased pair has one estimate between them: the model cannot tell which of the two acts, "
                   "so a main effect kept in this design may be the interaction it is aliased with.");
   }
-  std::set<std::string> nu_seen;
+  std::map<std::string, std::vector<std::string>> non_unique;  // "PC2, PC3" -> where
   for (const auto& d : res.designs)
     for (const auto& ra : d.responses)
       if (ra.has_pca && !ra.pca.non_unique_components.empty()) {
         std::vector<std::string> pcs;
         for (int c : ra.pca.non_unique_components) pcs.push_back("PC" + std::to_string(c));
-        cav.push_back("PCA, " + escape(ra.name) + ", " + escape(v.label(d.name)) + ": " + list_html(pcs) +
-                      " share one eigenvalue and are not unique (expected when the factors are uncorrelated, "
-                      "as in an orthogonal design): their loadings are one arbitrary basis of that subspace, so "
-                      "PC2 loadings are not interpreted here (the paper's Figs 11-12 do).");
+        non_unique[list_html(pcs)].push_back(escape(ra.name) + " " + escape(v.label(d.name)));
       }
+  for (const auto& [pcs, where] : non_unique)
+    cav.push_back("PCA (" + list_html(where, ", ") + "): " + pcs +
+                  " share one eigenvalue and are not unique (expected when the factors are uncorrelated, "
+                  "as in an orthogonal design): their loadings are one arbitrary basis of that subspace, so "
+                  "their individual loadings, PC2's included, are not interpreted here (the paper's Figs 11-12 do).");
   for (const auto& d : res.designs) {
     for (const auto& n : d.notes) cav.push_back(escape(v.label(d.name)) + ": " + escape(n));
     for (const auto& ra : d.responses) {
