@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "ft4/run.hpp"
+#include "tiny_config.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+const std::string TMP = TEST_TMP_DIR;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+json summary_of(const fs::path& dir) { return json::parse(slurp(dir / "summary.json")); }
+
+/// Starts `ft4dem run config --out dir --quiet`; returns the child's pid.
+pid_t start_run(const std::string& config, const std::string& dir) {
+  std::vector<std::string> args = {FT4DEM_BINARY, "run", config, "--out", dir, "--quiet", "--threads", "2"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir + ".log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Waits until the run in `dir` has written a checkpoint during the strokes (trace rows exist).
+bool wait_for_stroke_checkpoint(const fs::path& dir, pid_t pid, double timeout_s) {
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < timeout_s) {
+    if (fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "trace.csv") &&
+        fs::file_size(dir / "trace.csv") > 2000)
+      return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;  // finished before we could kill it
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+/// The uninterrupted reference run, shared by the tests. CTest runs each test in its own
+/// process, possibly at the same time: the first to finish renames its run into place.
+const fs::path& reference_run() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(TMP) / "reference";
+    if (fs::exists(d / "summary.json")) return d;
+    const std::string tag = std::to_string(getpid());
+    const fs::path mine = fs::path(TMP) / ("reference." + tag);
+    fs::remove_all(mine);
+    const std::string cfg =
+        ft4test::write_text(TMP + "/tiny_ref." + tag + ".toml", ft4test::tiny_config(0.001, 0.05));
+    ft4dem::ft4::RunOptions o;
+    o.progress = false;
+    o.threads = 2;
+    ft4dem::ft4::run_ft4(ft4dem::ft4::read_ft4_config(cfg), mine.string(), o);
+    std::error_code ec;
+    fs::rename(mine, d, ec);  // fails harmlessly when another test got there first
+    if (ec) fs::remove_all(mine);
+    return d;
+  }();
+  return dir;
+}
+}  // namespace
+
+TEST(Ft4Run, TinyBedGivesPositiveFiniteBfeAboveSe) {
+  const json s = summary_of(reference_run());
+  const double bfe = s["BFE_J"], se = s["SE_J"];
+  EXPECT_TRUE(std::isfinite(bfe) && std::isfinite(se));
+  EXPECT_GT(bfe, 0.0);
+  EXPECT_GT(se, 0.0);
+  EXPECT_GT(bfe, se);
+  EXPECT_GT(s["bed_mass_kg"].get<double>(), 0.0);
+  EXPECT_LE(s["particles"].get<long>(), 420);
+  EXPECT_NEAR(s["bed_height_m"].get<double>(), 0.030, 0.003);
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_TRUE(s["settled"].get<bool>());
+}
+
+TEST(Ft4Run, Eq13EnergyAgreesWithTheWorkIntegralToOnePercent) {
+  const json s = summary_of(reference_run());
+  for (const auto& st : s["stages"]) {
+    const double e = st["energy_J"], w = st["work_check_J"];
+    EXPECT_NEAR(e, w, 0.01 * std::fabs(w) + 1e-12) << st["name"];
+  }
+}
+
+TEST(Ft4Run, TraceHasUnitsRowsAndTheBladeMovesAtTheHelixSpeed) {
+  std::ifstream f(reference_run() / "trace.csv");
+  std::string line;
+  std::getline(f, line);
+  EXPECT_NE(line.find("units"), std::string::npos);
+  std::getline(f, line);
+  EXPECT_EQ(line, "t,phase,blade_height,F,T,E");
+  std::vector<double> t, h;
+  std::vector<std::string> phase;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string cell[6];
+    for (auto& c : cell) std::getline(ss, c, ',');
+    t.push_back(std::stod(cell[0]));
+    phase.push_back(cell[1]);
+    h.push_back(std::stod(cell[2]));
+  }
+  ASSERT_GT(t.size(), 2000u);  // 1 ms rows over two 1.5 s strokes
+  for (std::size_t k = 1; k < t.size(); ++k) ASSERT_GT(t[k], t[k - 1]);
+  // Down stroke: 0.1 m/s * sin 5 deg = 8.716 mm/s.
+  std::size_t k0 = 10, k1 = 1000;
+  ASSERT_EQ(phase[k0], "test_down");
+  ASSERT_EQ(phase[k1], "test_down");
+  EXPECT_NEAR((h[k0] - h[k1]) / (t[k1] - t[k0]), 0.1 * std::sin(5.0 * M_PI / 180.0), 1e-6);
+}
+
+TEST(Ft4Run, BladeInEmptySpaceDoesNoWork) {
+  const fs::path d = fs::path(TMP) / "empty";
+  fs::remove_all(d);
+  // The blade starts 40 mm above the bed and travels 13 mm: it never touches a particle.
+  const std::string cfg = ft4test::write_text(TMP + "/empty.toml", ft4test::tiny_config(0.040));
+  ft4dem::ft4::RunOptions o;
+  o.progress = false;
+  const auto s = ft4dem::ft4::run_ft4(ft4dem::ft4::read_ft4_config(cfg), d.string(), o);
+  EXPECT_EQ(s.bfe, 0.0);
+  EXPECT_EQ(s.se, 0.0);
+}
+
+TEST(Ft4Run, KillNineAndResumeReproduceTheUninterruptedRun) {
+  const fs::path ref = reference_run();
+  const fs::path d = fs::path(TMP) / "killed";
+  fs::remove_all(d);
+  const std::string cfg = ft4test::write_text(TMP + "/tiny_kill.toml", ft4test::tiny_config(0.001, 0.05));
+  const pid_t pid = start_run(cfg, d.string());
+  ASSERT_TRUE(wait_for_stroke_checkpoint(d, pid, 120.0)) << "the run ended before it could be killed";
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
+  ASSERT_FALSE(fs::exists(d / "summary.json"));
+  ASSERT_TRUE(fs::exists(d / "checkpoint.bin"));
+  EXPECT_EQ(wait_exit(start_run(cfg, d.string())), 0) << slurp(d.string() + ".log");
+  const json a = summary_of(ref), b = summary_of(d);
+  EXPECT_EQ(a["BFE_J"].get<double>(), b["BFE_J"].get<double>());
+  EXPECT_EQ(a["SE_J"].get<double>(), b["SE_J"].get<double>());
+  EXPECT_EQ(a["steps"], b["steps"]);
+  EXPECT_EQ(slurp(ref / "trace.csv"), slurp(d / "trace.csv"));
+}
+
+TEST(Ft4Run, SigtermSavesACheckpointExitsWithFourAndResumes) {
+  const fs::path ref = reference_run();
+  const fs::path d = fs::path(TMP) / "terminated";
+  fs::remove_all(d);
+  const std::string cfg = ft4test::write_text(TMP + "/tiny_term.toml", ft4test::tiny_config(0.001, 0.05));
+  const pid_t pid = start_run(cfg, d.string());
+  ASSERT_TRUE(wait_for_stroke_checkpoint(d, pid, 120.0));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 4) << slurp(d.string() + ".log");
+  EXPECT_NE(slurp(d.string() + ".log").find("resume"), std::string::npos);
+  EXPECT_EQ(wait_exit(start_run(cfg, d.string())), 0);
+  EXPECT_EQ(summary_of(ref)["BFE_J"].get<double>(), summary_of(d)["BFE_J"].get<double>());
+}
+
+TEST(Ft4Run, VtkFilesLoadInVtksOwnReader) {
+  const fs::path ref = reference_run();
+  if (std::system("python3 -c 'import vtk' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-vtk9 is not installed";
+  const fs::path p = ref / "vtk" / "particles_00001.vtk", b = ref / "vtk" / "blade_00001.vtk";
+  ASSERT_TRUE(fs::exists(p));
+  ASSERT_TRUE(fs::exists(b));
+  const std::string out = (fs::path(TMP) / "vtk_check.txt").string();
+  const std::string script =
+      "import vtk, sys\n"
+      "def n(f):\n"
+      "    r = vtk.vtkPolyDataReader(); r.SetFileName(f); r.Update(); d = r.GetOutput()\n"
+      "    return d.GetNumberOfPoints(), d.GetNumberOfCells(), d.GetPointData().GetNumberOfArrays()\n"
+      "print(*n(sys.argv[1]), *n(sys.argv[2]))\n";
+  ft4test::write_text(TMP + "/vtk_check.py", script);
+  const std::string cmd = "python3 " + TMP + "/vtk_check.py " + p.string() + " " + b.string() + " > " + out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::stringstream ss(slurp(out));
+  long np, nc, na, bp, bc, ba;
+  ss >> np >> nc >> na >> bp >> bc >> ba;
+  const json s = summary_of(ref);
+  EXPECT_EQ(np, s["particles"].get<long>());
+  EXPECT_EQ(nc, np);
+  EXPECT_EQ(na, 4);  // radius, id, velocity, angular_velocity
+  EXPECT_EQ(bc, s["blade_triangles"].get<long>());
+  EXPECT_GT(bp, 0);
+}
