@@ -200,7 +200,16 @@ void Simulation::initialize() {
   update_walls(time_);
   rebuild();
   initialized_ = true;
+  // Forces at the current state. A force evaluation also advances the contact history (the
+  // tangential and rolling springs integrate over dt); this one is not a time step, so the
+  // history is restored: preparing twice, or re-preparing after adding a wall, changes nothing.
+  const std::vector<ContactHistory> pair_history = pair_history_;
+  const std::vector<WallSlot> wall_slots = wall_slots_;
+  const std::vector<int> wall_slot_count = wall_slot_count_;
   (this->*force_fn_)();
+  pair_history_ = pair_history;
+  wall_slots_ = wall_slots;
+  wall_slot_count_ = wall_slot_count;
 }
 
 void Simulation::update_walls(double t) {

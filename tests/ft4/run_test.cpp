@@ -215,3 +215,29 @@ TEST(Ft4Run, VtkFilesLoadInVtksOwnReader) {
   EXPECT_EQ(bc, s["blade_triangles"].get<long>());
   EXPECT_GT(bp, 0);
 }
+
+TEST(Ft4Run, SavedBedReusedGivesTheSameTest) {
+  const fs::path ref = reference_run();
+  const fs::path a = fs::path(TMP) / "bed_save", b = fs::path(TMP) / "bed_load";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const std::string bed = TMP + "/tiny.bed";
+  std::string text = ft4test::tiny_config(0.001, 0.05);
+  std::string save = text, load = text;
+  save.replace(save.find("split_height"), 0, "save = \"" + bed + "\"\n");
+  load.replace(load.find("split_height"), 0, "load = \"" + bed + "\"\n");
+  ft4dem::ft4::RunOptions o;
+  o.progress = false;
+  o.threads = 2;
+  const auto sa = ft4dem::ft4::run_ft4(
+      ft4dem::ft4::read_ft4_config(ft4test::write_text(TMP + "/save.toml", save)), a.string(), o);
+  ASSERT_TRUE(fs::exists(bed));
+  const auto sb = ft4dem::ft4::run_ft4(
+      ft4dem::ft4::read_ft4_config(ft4test::write_text(TMP + "/load.toml", load)), b.string(), o);
+  EXPECT_EQ(sa.bfe, sb.bfe);
+  EXPECT_EQ(sa.se, sb.se);
+  EXPECT_EQ(sa.bed_mass, sb.bed_mass);
+  EXPECT_EQ(sa.particles, sb.particles);
+  // Saving the bed does not change the run.
+  EXPECT_EQ(sa.bfe, summary_of(ref)["BFE_J"].get<double>());
+}
