@@ -34,13 +34,15 @@ void write_vtk_particles(const std::string& path, double time, const std::vector
     for (const Vec3& p : x) f << p.x << ' ' << p.y << ' ' << p.z << '\n';
     f << "VERTICES " << n << ' ' << 2 * n << '\n';
     for (std::size_t i = 0; i < n; ++i) f << "1 " << i << '\n';
-    f << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+    // Point arrays as one FIELD block: VTK's legacy reader loads every field array, whereas
+    // it loads only the first SCALARS and VECTORS section unless told to read all.
+    f << "POINT_DATA " << n << "\nFIELD PointArrays 4\nradius 1 " << n << " double\n";
     for (double r : radius) f << r << '\n';
-    f << "SCALARS id int 1\nLOOKUP_TABLE default\n";
+    f << "id 1 " << n << " int\n";
     for (long k : id) f << k << '\n';
-    f << "VECTORS velocity double\n";
+    f << "velocity 3 " << n << " double\n";
     for (const Vec3& p : v) f << p.x << ' ' << p.y << ' ' << p.z << '\n';
-    f << "VECTORS angular_velocity double\n";
+    f << "angular_velocity 3 " << n << " double\n";
     for (const Vec3& p : w) f << p.x << ' ' << p.y << ' ' << p.z << '\n';
     if (!f) throw InputError(tmp + ": write failed");
   }

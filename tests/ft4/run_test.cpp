@@ -190,8 +190,8 @@ TEST(Ft4Run, SigtermSavesACheckpointExitsWithFourAndResumes) {
 
 TEST(Ft4Run, VtkFilesLoadInVtksOwnReader) {
   const fs::path ref = reference_run();
-  if (std::system("python3 -c 'import vtk' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "python3-vtk9 is not installed";
+  if (std::system("/usr/bin/python3 -c 'import vtk' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "Debian's python3-vtk9 (/usr/bin/python3) is not installed";
   const fs::path p = ref / "vtk" / "particles_00001.vtk", b = ref / "vtk" / "blade_00001.vtk";
   ASSERT_TRUE(fs::exists(p));
   ASSERT_TRUE(fs::exists(b));
@@ -203,7 +203,7 @@ TEST(Ft4Run, VtkFilesLoadInVtksOwnReader) {
       "    return d.GetNumberOfPoints(), d.GetNumberOfCells(), d.GetPointData().GetNumberOfArrays()\n"
       "print(*n(sys.argv[1]), *n(sys.argv[2]))\n";
   ft4test::write_text(TMP + "/vtk_check.py", script);
-  const std::string cmd = "python3 " + TMP + "/vtk_check.py " + p.string() + " " + b.string() + " > " + out;
+  const std::string cmd = "/usr/bin/python3 " + TMP + "/vtk_check.py " + p.string() + " " + b.string() + " > " + out;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::stringstream ss(slurp(out));
   long np, nc, na, bp, bc, ba;
