@@ -452,7 +452,8 @@ ReportOutcome study_report(const std::string& dir, const std::string& out_dir, G
           if (results->has("error")) p.error = results->cell(k, results->column("error"));
           if (results->has("BFE")) analysis::parse_double(results->cell(k, results->column("BFE")), p.bfe);
         }
-    if (p.run.has_checkpoint && p.status != "ok") p.status = "running";
+    // A failed run keeps its checkpoint; only an unfinished one is "running".
+    if (p.run.has_checkpoint && p.status == "pending") p.status = "running";
     points.push_back(p);
   }
   int ok = 0, failed = 0, pending = 0, running = 0;

@@ -46,6 +46,7 @@ VtkPoints read_vtk(const std::string& path) {
           double x = 0;
           in >> x;
           if (aname == "TIME" && i == 0) v.time = x;
+          if (aname == "radius") v.radius.push_back(x);  // POINT_DATA as a FIELD block
         }
       }
     } else if (word == "POINTS") {

@@ -207,7 +207,13 @@ std::string results_table_html(const CsvTable& t, const std::vector<FactorInfo>&
   int failed = 0, pending = 0;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     std::vector<std::string> row;
-    for (auto c : cols) row.push_back(t.cell(r, c));
+    for (auto c : cols) {
+      // Shortest exact numbers (results.csv) are 17 digits; 4 significant digits read better.
+      double x = 0;
+      const std::string& cell = t.cell(r, c);
+      const bool numeric = t.header()[c] != "point" && analysis::parse_double(cell, x);
+      row.push_back(numeric ? fmt_g(x, 4) : cell);
+    }
     if (!t.has("point")) row.insert(row.begin(), std::to_string(r + 1));
     s.rows.push_back(row);
     const std::string st = has_status ? trim(t.cell(r, t.column("status"))) : "ok";

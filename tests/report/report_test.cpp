@@ -113,7 +113,8 @@ void expect_browser_ok(const fs::path& html, const std::string& name, int min_sv
   EXPECT_TRUE(c.screenshot) << "no screenshot " << name << ".png";
 }
 
-/// The default run made tiny: 500 spheres of 6 mm, no split, fast short strokes (seconds).
+/// The default run made tiny: 400 spheres of 6 mm, no split, fast short strokes (seconds; at a
+/// tip speed of 0.5-1 m/s and Y = 2e7 Pa the spheres overlap by more than the 20% limit).
 std::string tiny_base() {
   std::string t = read(fs::path(SOURCE_DIR) / "examples" / "ft4_default.toml");
   auto rep = [&](const std::string& a, const std::string& b) {
@@ -125,8 +126,9 @@ std::string tiny_base() {
   rep("diameter = 0.004 ", "diameter = 0.006 ");
   rep("split = true", "split = false");
   rep("settle_time_max = 1.5", "settle_time_max = 0.5");
-  rep("tip_speed = 0.1 ", "tip_speed = 1.0 ");
-  rep("stroke_duration = 4.5", "stroke_duration = 0.3");
+  rep("youngs_modulus = 2.0e7", "youngs_modulus = 1.0e8");  // the particles' (first) entry
+  rep("tip_speed = 0.1 ", "tip_speed = 0.3 ");
+  rep("stroke_duration = 4.5", "stroke_duration = 0.5");
   rep("vtk_interval = 0.25", "vtk_interval = 0.3");
   return t;
 }
