@@ -42,10 +42,13 @@ VtkPoints read_vtk(const std::string& path) {
         std::string aname, type;
         std::size_t comps = 0, tuples = 0;
         in >> aname >> comps >> tuples >> type;
+        // Point arrays may come as a FIELD block too (radius 1 N double).
+        if (aname == "radius") v.radius.assign(comps * tuples, 0.0);
         for (std::size_t i = 0; i < comps * tuples; ++i) {
           double x = 0;
           in >> x;
           if (aname == "TIME" && i == 0) v.time = x;
+          if (aname == "radius") v.radius[i] = x;
           if (aname == "radius") v.radius.push_back(x);  // POINT_DATA as a FIELD block
         }
       }
