@@ -359,16 +359,15 @@ Figure bed_figure(const std::string& id, const VtkPoints& p, const VtkPoints* bl
       }
       b << "\n";
     }
-  if (blade)
-    for (const auto& v : blade->points) zmax = std::max(zmax, v[2]);
+  // The view ends a little above the bed: the blade's shaft is cut off there (it is ~10 cm long).
   f.data["blade.dat"] = b.str().empty() ? std::string("NaN NaN NaN\n") : b.str();
   const double r = 500 * vessel_d;
   std::ostringstream s;
   // Point size: about the sphere's diameter on a 640 px figure spanning ~1.6 vessel diameters.
   const double ps = std::clamp(2 * rmean / (1.6 * vessel_d) * 640 / 7.0, 0.3, 4.0);
-  s << "set view 68,30\nset view equal xyz\nset xyplane at 0\n"
+  s << "set view 68,30,0.9\nset view equal xyz\nset xyplane at 0\n"
     << "set xrange [" << num(-r) << ":" << num(r) << "]\nset yrange [" << num(-r) << ":" << num(r) << "]\n"
-    << "set zrange [0:" << num(std::max(1e3 * zmax, 2 * r) * 1.05) << "]\n"
+    << "set zrange [0:" << num(std::max(1e3 * zmax * 1.35, 2 * r)) << "]\n"
     << "set xlabel 'x, mm'\nset ylabel 'y, mm'\nset zlabel 'z, mm' rotate parallel\n"
     << "set ticslevel 0\nset tics font ',10'\nset key noautotitle\n"
     << "set palette defined (0 '#0072B2', 1 '#E69F00')\nset cblabel 'Height z, mm'\n"
