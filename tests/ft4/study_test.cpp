@@ -1,0 +1,114 @@
+// A tiny real study: two FT4 runs of tiny beds through `ft4dem study`, uninterrupted, killed
+// with SIGKILL part-way and resumed, and under mpirun: every way gives the same results.csv.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "tiny_config.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string TMP = TEST_TMP_DIR;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// Writes the base (a tiny bed with short strokes) and a 2-point study over mu_s.
+std::string write_study(const std::string& name) {
+  const fs::path dir = fs::path(TMP) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ft4test::write_text((dir / "tiny_base.toml").string(), ft4test::tiny_config(0.001, 0.05, 1.0));
+  return ft4test::write_text((dir / "study.toml").string(), R"(
+description = "tiny real study"
+base = "tiny_base.toml"
+[design]
+type = "full"
+center_points = 0
+seed = 3
+[[factors]]
+name = "mu_s"
+key = "interactions[0].friction"
+low = 0.1
+high = 0.5
+scale = "linear"
+unit = "-"
+)");
+}
+
+int run_shell(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// results.csv without the columns that legitimately differ between runs (none expected:
+/// BFE, SE and bed mass must be identical); compared whole.
+std::string results(const fs::path& out) { return slurp(out / "results.csv"); }
+}  // namespace
+
+TEST(Ft4Study, KilledAndResumedStudyGivesTheSameResults) {
+  const std::string bin = FT4DEM_BINARY;
+  const std::string study = write_study("study_ref");
+  const fs::path ref = fs::path(TMP) / "study_ref" / "out";
+  ASSERT_EQ(run_shell(bin + " study " + study + " --out " + ref.string() + " --jobs 2 --threads 2 --quiet > " +
+                      ref.string() + ".log 2>&1"),
+            0)
+      << slurp(ref.string() + ".log");
+  const std::string expected = results(ref);
+  ASSERT_NE(expected.find(",ok"), std::string::npos) << expected;
+
+  // The same study, killed with SIGKILL once a point has written a checkpoint mid-stroke.
+  const std::string study2 = write_study("study_kill");
+  const fs::path out = fs::path(TMP) / "study_kill" / "out";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl(bin.c_str(), bin.c_str(), "study", study2.c_str(), "--out", out.c_str(), "--jobs", "2",
+          "--threads", "2", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool killed = false;
+  for (int k = 0; k < 6000 && !killed; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const char* p : {"points/001", "points/002"}) {
+      const fs::path trace = out / p / "trace.csv";
+      std::error_code ec;
+      if (fs::exists(out / p / "checkpoint.bin", ec) && fs::exists(trace, ec) &&
+          fs::file_size(trace, ec) > 4000) {
+        kill(-pid, SIGKILL);  // the study and every run it started
+        killed = true;
+        break;
+      }
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed) << "the study finished before it could be killed";
+  ASSERT_EQ(run_shell(bin + " study " + study2 + " --out " + out.string() + " --jobs 2 --threads 2 --quiet > " +
+                      out.string() + ".log 2>&1"),
+            0)
+      << slurp(out.string() + ".log");
+  EXPECT_EQ(results(out), expected);
+
+  // Under MPI, two ranks share the points.
+  if (run_shell("command -v mpirun > /dev/null") != 0) GTEST_SKIP() << "no mpirun";
+  const std::string study3 = write_study("study_mpi");
+  const fs::path mpi = fs::path(TMP) / "study_mpi" / "out";
+  ASSERT_EQ(run_shell("mpirun --allow-run-as-root --oversubscribe -np 2 " + bin + " study " + study3 +
+                      " --out " + mpi.string() + " --threads 2 --quiet > " + mpi.string() + ".log 2>&1"),
+            0)
+      << slurp(mpi.string() + ".log");
+  EXPECT_EQ(results(mpi), expected);
+}
