@@ -17,9 +17,15 @@
 namespace ft4dem::dem {
 
 namespace {
-constexpr int CHUNK = 512;  // particles per chunk for deterministic wall-load sums
+constexpr int CHUNK = 512;  // particles per chunk of the mesh candidate search at rebuilds
+// Particles per chunk of the per-particle force loop. Chunks are handed out dynamically (the
+// particles near the blade, which carry all the mesh work, are contiguous in index) and each
+// chunk's wall-load partial sum is reduced in chunk order, so sums do not depend on threads.
+constexpr int FORCE_CHUNK = 64;
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t PARALLEL_MIN = 4096;
+// The same for the pair loop, whose items (a Hertz-Mindlin evaluation) cost ~50x more.
+constexpr std::size_t PARALLEL_MIN_PAIRS = 256;
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -206,7 +212,7 @@ void Simulation::initialize() {
   const std::vector<ContactHistory> pair_history = pair_history_;
   const std::vector<WallSlot> wall_slots = wall_slots_;
   const std::vector<int> wall_slot_count = wall_slot_count_;
-  (this->*force_fn_)();
+  (this->*force_fn_)(false);
   pair_history_ = pair_history;
   wall_slots_ = wall_slots;
   wall_slot_count_ = wall_slot_count;
@@ -218,11 +224,7 @@ void Simulation::update_walls(double t) {
 
 bool Simulation::needs_rebuild() const {
   const double half = 0.5 * skin_;
-  double max_d2 = 0.0;
-  const std::size_t n = p_.size();
-#pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > PARALLEL_MIN)
-  for (std::size_t i = 0; i < n; ++i) max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
-  const double max_d = std::sqrt(max_d2);
+  const double max_d = std::sqrt(max_disp2_);  // found by integrate_first_half()
   if (max_d > half) return true;
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall& w = walls_[k];
@@ -321,7 +323,8 @@ void Simulation::rebuild() {
 //   3. neighbour lists rebuilt if a particle (or a moving mesh) has moved far enough
 //   4. forces: particle pairs, then per particle: walls, gravity, sums (wall loads summed
 //      at the contact points)
-//   5. half kick: v += dt/2 F/m, w += dt/2 T/I
+//   5. half kick: v += dt/2 F/m, w += dt/2 T/I (in the per-particle loop of 4, right after
+//      each particle's force is complete: one pass over the particles fewer)
 
 void Simulation::step() {
   if (!initialized_) initialize();
@@ -330,37 +333,25 @@ void Simulation::step() {
   ++steps_;
   update_walls(time_);
   if (needs_rebuild()) rebuild();
-  (this->*force_fn_)();
-  integrate_second_half();
+  (this->*force_fn_)(true);
 }
 
 void Simulation::integrate_first_half() {
   const std::size_t n = p_.size();
   const double h = 0.5 * dt_;
-#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
+  double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > PARALLEL_MIN)
   for (std::size_t i = 0; i < n; ++i) {
     p_.v[i] += p_.f[i] * (h / p_.mass[i]);
     p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
     p_.x[i] += p_.v[i] * dt_;
+    max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
   }
-}
-
-void Simulation::integrate_second_half() {
-  const std::size_t n = p_.size();
-  const double h = 0.5 * dt_;
-  long bad = -1;
-#pragma omp parallel for schedule(static) reduction(max : bad) if (n > PARALLEL_MIN)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += p_.f[i] * (h / p_.mass[i]);
-    p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
-    if (!is_finite(p_.x[i]) || !is_finite(p_.v[i]) || !is_finite(p_.w[i]))
-      bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
-  }
-  if (bad >= 0) diagnose_particle(static_cast<int>(n - bad), "has a non-finite state (NaN)");
+  max_disp2_ = max_d2;
 }
 
 template <class Law>
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool kick) {
   const std::size_t n = p_.size();
   const std::size_t np = pairs_.size();
   const LawOptions law = options_.law;
@@ -368,7 +359,7 @@ void Simulation::compute_forces() {
   double worst = 0.0;  // largest overlap / smaller radius
 
   // 1. Particle pairs: each pair once, results stored per pair.
-#pragma omp parallel for schedule(static) reduction(max : worst) if (np > PARALLEL_MIN)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (np > PARALLEL_MIN_PAIRS)
   for (std::size_t k = 0; k < np; ++k) {
     const int i = pairs_[k].i, j = pairs_[k].j;
     const Vec3 d = p_.x[i] - p_.x[j];
@@ -407,15 +398,19 @@ void Simulation::compute_forces() {
     pair_ft_[k] = out.f_tangential;
   }
 
-  // 2. Per particle: gather pairs, walls, gravity. Wall loads are summed per fixed chunk of
-  //    particles, then over chunks in order, so the sums do not depend on the thread count.
+  // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.
+  //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
+  //    sums do not depend on the thread count or on which thread took which chunk.
   const std::size_t nw = walls_.size();
-  const int nchunk = static_cast<int>((n + CHUNK - 1) / CHUNK);
+  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
-#pragma omp parallel for schedule(static) reduction(max : worst) if (nchunk > 1)
+  const double h = 0.5 * dt;
+  long bad = -1;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : worst, bad) if (nchunk > 2)
   for (int ch = 0; ch < nchunk; ++ch) {
     WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
-    for (std::size_t i = ch * CHUNK; i < std::min(n, std::size_t(ch + 1) * CHUNK); ++i) {
+    const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
+    for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
       Vec3 f = gravity_ * p_.mass[i];
       Vec3 t{};
       for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
@@ -430,6 +425,11 @@ void Simulation::compute_forces() {
       p_.f[i] = f;
       p_.t[i] = t;
       if (nw) wall_contacts<Law>(static_cast<int>(i), loads, worst);
+      if (!kick) continue;
+      p_.v[i] += p_.f[i] * (h / p_.mass[i]);
+      p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+      if (!is_finite(p_.x[i]) || !is_finite(p_.v[i]) || !is_finite(p_.w[i]))
+        bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
     }
   }
   for (std::size_t w = 0; w < nw; ++w) {
@@ -441,6 +441,7 @@ void Simulation::compute_forces() {
     wall_loads_[w] = sum;
   }
   if (worst > options_.max_overlap_fraction) diagnose_overlap(worst);
+  if (bad >= 0) diagnose_particle(static_cast<int>(n - bad), "has a non-finite state (NaN)");
 }
 
 template <class Law>
@@ -474,10 +475,9 @@ void Simulation::wall_contacts(int i, WallLoad* loads, double& worst) {
       case WallType::mesh: {
         const auto& begin = mesh_cand_begin_[k];
         if (begin[i] == begin[i + 1]) break;
-        thread_local std::vector<int> cand;
-        cand.assign(mesh_cand_[k].begin() + begin[i], mesh_cand_[k].begin() + begin[i + 1]);
         mesh_hits.clear();
-        mesh_contacts(w.mesh, cand, xb, r, mesh_hits);
+        mesh_contacts(w.mesh, mesh_cand_[k].data() + begin[i],
+                      static_cast<std::size_t>(begin[i + 1] - begin[i]), xb, r, mesh_hits);
         for (const MeshContact& m : mesh_hits)
           push(static_cast<int>(k), m.point, w.to_world(m.point), w.dir_to_world(m.normal),
                m.overlap);
@@ -599,6 +599,19 @@ void Simulation::diagnose_overlap(double worst) {
 
 // ---------------------------------------------------------------------------------------------
 // Output and state
+
+std::size_t Simulation::memory_bytes() const {
+  auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t s = b(p_.id) + b(p_.material) + b(p_.radius) + b(p_.mass) + b(p_.inertia) +
+                  b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
+  s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(pair_torque_j_) +
+       b(pair_fn_) + b(pair_ft_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
+  for (const auto& v : mesh_cand_begin_) s += b(v);
+  for (const auto& v : mesh_cand_) s += b(v);
+  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_);
+  s += grid_.memory_bytes();
+  return s;
+}
 
 double Simulation::kinetic_energy() const {
   double e = 0.0;

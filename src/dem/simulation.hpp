@@ -60,6 +60,10 @@ class Simulation {
   long step_count() const { return steps_; }
   double skin() const { return skin_; }
   long neighbor_builds() const { return builds_; }
+  /// Pairs in the neighbour list (within cut-off plus skin at the last rebuild).
+  std::size_t pair_count() const { return pairs_.size(); }
+  /// Bytes held by the engine's per-particle and per-pair arrays (capacities), walls excluded.
+  std::size_t memory_bytes() const;
 
   /// Builds neighbour lists and evaluates forces at the current state (step() does it when
   /// needed); after it, wall loads and contacts describe the current time.
@@ -99,19 +103,19 @@ class Simulation {
     double overlap = 0.0, f_normal = 0.0, f_tangential = 0.0;
   };
   static constexpr int MAX_WALL_CONTACTS = 8;
-  using ForceFn = void (Simulation::*)();
+  using ForceFn = void (Simulation::*)(bool kick);
 
   void initialize();
   void choose_law();
   void update_walls(double t);
   bool needs_rebuild() const;
   void rebuild();
+  /// Forces at the current state; with `kick`, also the second half kick of the step.
   template <class Law>
-  void compute_forces();
+  void compute_forces(bool kick);
   template <class Law>
   void wall_contacts(int i, WallLoad* chunk_loads, double& worst_fraction);
   void integrate_first_half();
-  void integrate_second_half();
   [[noreturn]] void diagnose_overlap(double worst);
   [[noreturn]] void diagnose_particle(int i, const std::string& what);
   const PairParams& pair_params(int a, int b) const { return pair_params_[a * nmat_ + b]; }
@@ -139,6 +143,7 @@ class Simulation {
   // Neighbour state.
   CellGrid grid_;
   long builds_ = 0;
+  double max_disp2_ = 0.0;  // largest squared displacement since the last rebuild
   std::vector<Pair> pairs_;
   std::vector<ContactHistory> pair_history_;
   std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;

@@ -30,9 +30,15 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, const Vec3& center,
                   double radius, std::vector<MeshContact>& out) {
+  return mesh_contacts(mesh, candidates.data(), candidates.size(), center, radius, out);
+}
+
+int mesh_contacts(const TriangleMesh& mesh, const int* candidates, std::size_t count,
+                  const Vec3& center, double radius, std::vector<MeshContact>& out) {
   const std::size_t first = out.size();
   const double r2 = radius * radius;
-  for (int t : candidates) {
+  for (std::size_t n = 0; n < count; ++n) {
+    const int t = candidates[n];
     const Vec3 q = closest_point_on_triangle(center, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
     const Vec3 d = center - q;
     const double dist2 = norm2(d);

@@ -1,6 +1,7 @@
 #pragma once
 /// Sphere-triangle contact detection with one contact per touching patch: a sphere on a shared
 /// edge or vertex of a flat mesh gets one contact, exactly as on an analytic plane.
+#include <cstddef>
 #include <vector>
 
 #include "dem/geometry/triangle_mesh.hpp"
@@ -25,5 +26,8 @@ struct MeshContact {
 /// meeting at a concave corner both push. Appends to `out`; returns the number added.
 int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, const Vec3& center,
                   double radius, std::vector<MeshContact>& out);
+/// The same for `count` candidates at `candidates` (a span of a longer list: no copy).
+int mesh_contacts(const TriangleMesh& mesh, const int* candidates, std::size_t count,
+                  const Vec3& center, double radius, std::vector<MeshContact>& out);
 
 }  // namespace ft4dem::dem

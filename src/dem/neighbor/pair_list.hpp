@@ -24,6 +24,9 @@ class CellGrid {
   void pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
              std::vector<Pair>& out) const;
   int cell_of(const Vec3& p) const;
+  std::size_t memory_bytes() const {
+    return (cell_start_.capacity() + cell_items_.capacity() + particle_cell_.capacity()) * sizeof(int);
+  }
 
  private:
   Vec3 lo_{};

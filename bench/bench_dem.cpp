@@ -1,0 +1,324 @@
+// DEM engine benchmarks: see bench/CMakeLists.txt and BENCHMARKS.md.
+//
+// Box bed: spheres of 2 mm DIAMETER (radius 1 mm; "4 mm spheres" in the FT4 bed is a diameter
+// too), Y = 2e7 Pa, nu = 0.2, rho = 2500 kg/m3, the FT4 default interaction (e 0.45, mu_s 0.275,
+// mu_r 0.25 CDT, cohesion 1000 J/m3), time step 0.1 of the Rayleigh time, gravity, in a box of
+// five planes. The bed starts as a jittered simple-cubic stack (spacing 1.01 d) and settles under
+// gravity until its kinetic energy is below 1/2 M (1 mm/s)^2 (or a step cap); it is settled once
+// per size and kept in memory; each benchmark copies it and times steps of the settled bed.
+//
+// Blade bed: the FT4 default bed (about 1,700 spheres of 4 mm in the 50 mm vessel, base disc and
+// cylinder wall) settled once; the blade is put into the bed (spheres touching any of the three
+// blades removed, so every blade sees the same bed) and turns and descends at the test's rates.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <unistd.h>
+
+#include "core/rng.hpp"
+#include "dem/geometry/mesh_grid.hpp"
+#include "dem/geometry/stl.hpp"
+#include "dem/simulation.hpp"
+#include "ft4/blade.hpp"
+
+namespace {
+
+using namespace ft4dem;
+using dem::Simulation;
+using dem::Wall;
+using dem::WallType;
+
+dem::Material particle_material() { return {"particle", 2.0e7, 0.2, 2500.0}; }
+dem::Interaction ft4_interaction() { return {0.45, 0.275, 0.25, dem::RollingModel::cdt, 1000.0}; }
+
+Wall plane(const std::string& name, int m, const Vec3& p, const Vec3& n) {
+  Wall w;
+  w.name = name;
+  w.type = WallType::plane;
+  w.material = m;
+  w.point = p;
+  w.normal = n;
+  return w;
+}
+
+double total_mass(const Simulation& s) {
+  double m = 0.0;
+  for (double v : s.particles().mass) m += v;
+  return m;
+}
+
+/// Runs until the kinetic energy is below 1/2 M v^2 or `cap` steps; returns the steps taken.
+long settle(Simulation& sim, double v_settle, long cap) {
+  const double ke_limit = 0.5 * total_mass(sim) * v_settle * v_settle;
+  long steps = 0;
+  while (steps < cap) {
+    sim.run(200);
+    steps += 200;
+    if (sim.kinetic_energy() < ke_limit) break;
+  }
+  return steps;
+}
+
+struct BoxBed {
+  std::unique_ptr<Simulation> sim;
+  long settle_steps = 0;
+};
+
+const Simulation& box_bed(long n) {
+  static std::map<long, BoxBed> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return *it->second.sim;
+  const double d = 2.0e-3, r = 0.5 * d, s = 1.01 * d;
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+  const double L = side * s;
+  dem::SimulationOptions opt;
+  opt.domain_lo = {-0.01 * L, -0.01 * L, -0.01 * L};
+  opt.domain_hi = {1.01 * L, 1.01 * L, 1.2 * L};
+  auto sim = std::make_unique<Simulation>(opt);
+  const int m = sim->add_material(particle_material());
+  sim->set_interaction(m, m, ft4_interaction());
+  sim->add_wall(plane("floor", m, {0, 0, 0}, {0, 0, 1}));
+  for (int a = 0; a < 2; ++a) {
+    Vec3 nn{};
+    nn[a] = 1.0;
+    sim->add_wall(plane("lo" + std::to_string(a), m, {0, 0, 0}, nn));
+    sim->add_wall(plane("hi" + std::to_string(a), m, {L, L, L}, -nn));
+  }
+  Rng rng(7);
+  long placed = 0;
+  for (int k = 0; placed < n; ++k)
+    for (int j = 0; j < side && placed < n; ++j)
+      for (int i = 0; i < side && placed < n; ++i, ++placed)
+        sim->add_particle(m, r,
+                          {(i + 0.5) * s + rng.uniform(-0.004, 0.004) * d,
+                           (j + 0.5) * s + rng.uniform(-0.004, 0.004) * d, (k + 0.5) * s});
+  sim->set_gravity({0, 0, -9.81});
+  sim->set_time_step(sim->rayleigh_time_step(0.1));
+  omp_set_num_threads(2);
+  BoxBed b;
+  b.settle_steps = settle(*sim, 1.0e-3, 6000);
+  b.sim = std::move(sim);
+  return *cache.emplace(n, std::move(b)).first->second.sim;
+}
+
+/// CPU seconds of the whole process (all threads, spin-waiting included).
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+long rss_bytes() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+void BM_BoxBed(benchmark::State& state) {
+  const long n = state.range(0);
+  const int threads = static_cast<int>(state.range(1));
+  const Simulation& bed = box_bed(n);
+  Simulation sim = bed;  // the settled bed, copied
+  omp_set_num_threads(threads);
+  sim.run(20);  // warm caches and buffers
+  const long s0 = sim.step_count();
+  const double c0 = process_cpu_s();
+  for (auto _ : state) sim.run(10);
+  const double cpu = process_cpu_s() - c0;
+  const double steps = static_cast<double>(sim.step_count() - s0);
+  const double np = static_cast<double>(sim.particles().size());
+  // Per CPU-second of the process: on a shared machine, wall time counts other jobs' load.
+  state.counters["per_cpu_s"] = steps * np / cpu;
+  state.counters["particles"] = np;
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(steps * np, benchmark::Counter::kIsRate);
+  state.counters["per_core"] =
+      benchmark::Counter(steps * np / threads, benchmark::Counter::kIsRate);
+  state.counters["pairs_per_particle"] = static_cast<double>(sim.pair_count()) / np;
+}
+
+void BM_Memory(benchmark::State& state) {
+  const long n = state.range(0);
+  const Simulation& bed = box_bed(n);
+  double rss_delta = 0.0, engine = 0.0;
+  for (auto _ : state) {
+    const long before = rss_bytes();
+    auto copy = std::make_unique<Simulation>(bed);
+    copy->run(1);
+    rss_delta = static_cast<double>(rss_bytes() - before);
+    engine = static_cast<double>(copy->memory_bytes());
+    benchmark::DoNotOptimize(copy.get());
+  }
+  const double np = static_cast<double>(bed.particles().size());
+  state.counters["particles"] = np;
+  state.counters["bytes_per_particle"] = engine / np;
+  state.counters["rss_bytes_per_particle"] = rss_delta / np;
+}
+
+// ---- FT4 bed with the blade ------------------------------------------------------------------
+
+constexpr double VESSEL_R = 0.025, D = 0.004, BED_N = 1700;
+
+dem::TriangleMesh blade_mesh(int kind) {
+  dem::TriangleMesh m;
+  if (kind == 0) m = ft4::make_blade(ft4::BladeParams{});
+  else if (kind == 1) m = ft4::make_blade(ft4::BladeParams::fine());
+  else {
+    dem::MeshTransform tr;
+    tr.scale = 1e-3;
+    m = dem::read_stl("/work/shared/reference/ft4-blade-48mm.stl", tr);
+  }
+  // Axis through the xy centre of the bounds, lowest point at z = 0.
+  Vec3 lo, hi;
+  m.bounds(lo, hi);
+  dem::MeshTransform tr;
+  tr.translation = {-0.5 * (lo.x + hi.x), -0.5 * (lo.y + hi.y), -lo.z};
+  dem::apply_transform(m, tr);
+  return m;
+}
+
+bool reference_available() {
+  return std::filesystem::exists("/work/shared/reference/ft4-blade-48mm.stl");
+}
+
+struct Ft4Bed {
+  std::unique_ptr<Simulation> sim;
+  dem::TriangleMesh meshes[3];
+  bool have[3] = {false, false, false};
+  double blade_z = 0.0;
+};
+
+const Ft4Bed& ft4_bed() {
+  static Ft4Bed bed;
+  if (bed.sim) return bed;
+  dem::SimulationOptions opt;
+  opt.domain_lo = {-VESSEL_R - 0.005, -VESSEL_R - 0.005, -0.005};
+  opt.domain_hi = {VESSEL_R + 0.005, VESSEL_R + 0.005, 0.2};
+  auto sim = std::make_unique<Simulation>(opt);
+  const int mp = sim->add_material(particle_material());
+  const int mv = sim->add_material({"vessel", 6.4e10, 0.25, 2230.0});
+  const int mb = sim->add_material({"blade", 1.9e11, 0.30, 8000.0});
+  sim->set_interaction(mp, mp, ft4_interaction());
+  const dem::Interaction wall_in{0.7, 0.30, 0.05, dem::RollingModel::cdt, 50.0};
+  sim->set_interaction(mp, mv, wall_in);
+  sim->set_interaction(mp, mb, wall_in);
+  Wall base;
+  base.name = "base";
+  base.type = WallType::disc;
+  base.material = mv;
+  base.radius = VESSEL_R;
+  sim->add_wall(base);
+  Wall side;
+  side.name = "side";
+  side.type = WallType::cylinder;
+  side.material = mv;
+  side.radius = VESSEL_R;
+  side.z_lo = 0.0;
+  side.z_hi = 0.19;
+  sim->add_wall(side);
+  // Jittered square lattice, layer by layer from the bottom (as the FT4 fill: index grows with z).
+  Rng rng(1);
+  const double s = 1.1 * D, reach = VESSEL_R - 0.5 * D - 0.1 * D;
+  long placed = 0;
+  for (int k = 0; placed < BED_N; ++k)
+    for (int j = -7; j <= 7 && placed < BED_N; ++j)
+      for (int i = -7; i <= 7 && placed < BED_N; ++i) {
+        const double x = i * s + (k % 2) * 0.5 * s, y = j * s + (k % 2) * 0.5 * s;
+        if (x * x + y * y > reach * reach) continue;
+        sim->add_particle(mp, 0.5 * D, {x, y, 0.5 * s + k * s},
+                          {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.1 * rng.uniform()});
+        ++placed;
+      }
+  sim->set_gravity({0, 0, -9.81});
+  sim->set_time_step(sim->rayleigh_time_step(0.1));
+  omp_set_num_threads(2);
+  settle(*sim, 0.005, 150000);
+  double top = 0.0;
+  for (const Vec3& x : sim->particles().x) top = std::max(top, x.z);
+  bed.blade_z = 0.4 * top;
+  // Remove the spheres touching any blade (same bed for every blade).
+  std::vector<bool> keep(sim->particles().size(), true);
+  for (int kind = 0; kind < 3; ++kind) {
+    if (kind == 2 && !reference_available()) continue;
+    bed.meshes[kind] = blade_mesh(kind);
+    bed.have[kind] = true;
+    const dem::MeshGrid grid(bed.meshes[kind], D);
+    std::vector<int> cand;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      cand.clear();
+      const Vec3 xb = sim->particles().x[i] - Vec3{0, 0, bed.blade_z};
+      grid.candidates_within(bed.meshes[kind], xb, 0.5 * D + 2e-4, cand);
+      if (!cand.empty()) keep[i] = false;
+    }
+  }
+  sim->remove_particles(keep);
+  sim->run(500);
+  bed.sim = std::move(sim);
+  return bed;
+}
+
+void BM_Blade(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Ft4Bed& bed = ft4_bed();
+  if (!bed.have[kind]) {
+    state.SkipWithError("reference STL absent");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  Simulation sim = *bed.sim;
+  Wall blade;
+  blade.name = "blade";
+  blade.type = WallType::mesh;
+  blade.material = sim.material_index("blade");
+  blade.mesh = bed.meshes[kind];
+  blade.grid = dem::MeshGrid(blade.mesh, D);
+  blade.motion.origin0 = {0, 0, bed.blade_z};
+  // The BFE test's rates: tip speed 0.1 m/s, helix 5 deg, down.
+  const double tip = 0.1, a = 5.0 * M_PI / 180.0;
+  blade.motion.segments.push_back(
+      {sim.time(), sim.time() + 10.0, {0, 0, -tip * std::sin(a)}, tip * std::cos(a) / 0.024});
+  sim.add_wall(std::move(blade));
+  omp_set_num_threads(threads);
+  sim.run(50);
+  const long s0 = sim.step_count();
+  const double c0 = process_cpu_s();
+  for (auto _ : state) sim.run(50);
+  const double cpu = process_cpu_s() - c0;
+  const double steps = static_cast<double>(sim.step_count() - s0);
+  state.counters["cpu_per_step"] = cpu / steps;
+  state.counters["particles"] = static_cast<double>(sim.particles().size());
+  state.counters["triangles"] = static_cast<double>(bed.meshes[kind].size());
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["time_per_step"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(kind == 0 ? "coarse" : kind == 1 ? "fine" : "reference-stl");
+}
+
+}  // namespace
+
+BENCHMARK(BM_BoxBed)
+    ->ArgNames({"n", "threads"})
+    ->ArgsProduct({{2000, 16000, 128000}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+BENCHMARK(BM_Memory)->ArgNames({"n"})->Args({2000})->Args({16000})->Args({128000})->Iterations(1);
+BENCHMARK(BM_Blade)
+    ->ArgNames({"blade", "threads"})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+BENCHMARK_MAIN();
