@@ -275,6 +275,40 @@ void Simulation::rebuild() {
     std::vector<int> fill(jref_begin_.begin(), jref_begin_.end() - 1);
     for (std::size_t k = 0; k < np; ++k) jref_[fill[pairs_[k].j]++] = static_cast<int>(k);
   }
+  // Analytic walls near each particle: one beyond r + skin now stays beyond r until the next
+  // rebuild (a particle moves less than skin/2 before it), so it is skipped in the force loop.
+  // Moving analytic walls, and walls past the mask's 32 bits, are always tested.
+  wall_near_.assign(n, 0u);
+#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t mask = 0;
+    const double reach = p_.radius[i] + skin_;
+    for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
+      const Wall& w = walls_[k];
+      if (w.type == WallType::mesh) continue;
+      bool near = w.motion.moves();
+      if (!near) {
+        const Vec3 xb = w.to_body(p_.x[i]);
+        switch (w.type) {
+          case WallType::plane: near = plane_contact(w.point, w.normal, xb, reach).has_value(); break;
+          case WallType::disc:
+            near = disc_contact(w.point, w.normal, w.radius, xb, reach).has_value();
+            break;
+          case WallType::cylinder: {
+            // Radial distance to the wall bounds the distance to the wall and its rims from
+            // below for a particle inside the radius.
+            const Vec3 rel = xb - w.point;
+            const double rho = norm(rel - w.normal * dot(rel, w.normal));
+            near = w.radius - rho < reach;
+            break;
+          }
+          case WallType::mesh: break;
+        }
+      }
+      if (near) mask |= 1u << k;
+    }
+    wall_near_[i] = mask;
+  }
   // Mesh candidates, found in each mesh's own frame.
   mesh_cand_begin_.assign(walls_.size(), {});
   mesh_cand_.assign(walls_.size(), {});
@@ -462,8 +496,10 @@ void Simulation::wall_contacts(int i, WallLoad* loads, double& worst) {
                                " wall patches at once");
     found[nfound++] = {w, pb, pw, nw, ov};
   };
+  const std::uint32_t near = wall_near_[i];
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall& w = walls_[k];
+    if (k < 32 && w.type != WallType::mesh && !(near >> k & 1u)) continue;
     const Vec3 xb = w.to_body(x);
     std::optional<WallContact> c;
     switch (w.type) {
@@ -608,7 +644,7 @@ std::size_t Simulation::memory_bytes() const {
        b(pair_fn_) + b(pair_ft_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
-  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_);
+  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_);
   s += grid_.memory_bytes();
   return s;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// The DEM simulation: particles, walls, contact law and the step loop (velocity Verlet).
 /// The step sequence is written once, in Simulation::step(), and in ARCHITECTURE.md.
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -82,6 +83,7 @@ class Simulation {
   Particles& particles_mut() { return p_; }
   void invalidate() { initialized_ = false; }
   const std::vector<Wall>& walls() const { return walls_; }
+  /// Mutable access to a wall; call invalidate() after changing its geometry or motion.
   Wall& wall(int k) { return walls_[k]; }
   int wall_index(const std::string& name) const;
   /// Force and torque on wall k from the last force evaluation.
@@ -158,6 +160,7 @@ class Simulation {
   // Wall contact state per particle.
   std::vector<WallSlot> wall_slots_;  // MAX_WALL_CONTACTS per particle
   std::vector<int> wall_slot_count_;
+  std::vector<std::uint32_t> wall_near_;  // per particle: bit k = analytic wall k may touch
 
   std::vector<WallLoad> chunk_loads_;
 };
