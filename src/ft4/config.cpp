@@ -226,7 +226,11 @@ std::string num(double v) {
   if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
   return t;
 }
-std::string vec(const Vec3& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+std::string vec(const Vec3& v) {
+  std::string s = "[";
+  s.append(num(v.x)).append(", ").append(num(v.y)).append(", ").append(num(v.z)).append("]");
+  return s;
+}
 std::string str(const std::string& s) { return "\"" + s + "\""; }
 const char* boolean(bool b) { return b ? "true" : "false"; }
 }  // namespace
