@@ -135,10 +135,17 @@ std::vector<std::vector<std::string>> fake_log(const std::string& dir) {
   return out;
 }
 
+/// The folder of the uninterrupted reference run: one per test process, because CTest runs
+/// tests in parallel and each computes its own reference.
+const std::string& reference_dir() {
+  static const std::string dir = "reference." + std::to_string(::getpid());
+  return dir;
+}
+
 /// results.csv of an uninterrupted run with --jobs 2, computed once.
 const std::string& reference() {
   static const std::string ref = [] {
-    const std::string dir = make_study("reference");
+    const std::string dir = make_study(reference_dir());
     EXPECT_EQ(run(study_args(dir, {"--jobs", "2"}), fake_env(dir), dir + "/log.txt"), 0)
         << read_text(dir + "/log.txt");
     return read_text(dir + "/out/results.csv");
@@ -170,11 +177,11 @@ TEST(DoeRunner, UninterruptedRunWritesTable3ShapedResults) {
   EXPECT_EQ(bfe.size(), 10u);  // the centre points have different seeds
   EXPECT_NE(ref.find("\n2,0.5,0.05,2e+07,"), std::string::npos) << ref;
   EXPECT_NE(ref.find("\n9,0.275,0.45,2e+09,"), std::string::npos) << ref;
-  const std::string cfg = read_text(ROOT + "/reference/out/points/004/config.toml");
+  const std::string cfg = read_text(ROOT + "/" + reference_dir() + "/out/points/004/config.toml");
   EXPECT_NE(cfg.find("friction = 0.5"), std::string::npos) << cfg;
   EXPECT_NE(cfg.find("seed = 5"), std::string::npos) << cfg;
-  EXPECT_TRUE(fs::exists(ROOT + "/reference/out/design.csv"));
-  EXPECT_TRUE(fs::exists(ROOT + "/reference/out/points/010/log.txt"));
+  EXPECT_TRUE(fs::exists(ROOT + "/" + reference_dir() + "/out/design.csv"));
+  EXPECT_TRUE(fs::exists(ROOT + "/" + reference_dir() + "/out/points/010/log.txt"));
 }
 
 TEST(DoeRunner, KilledPartWayAndResumedGivesTheSameResults) {
