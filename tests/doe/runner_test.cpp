@@ -301,7 +301,7 @@ TEST(DoeRunner, BadInputExitsTwoWithTheKey) {
 
 TEST(DoeRunner, DesignFromFullStudyCopiesTheSelectedResults) {
   const std::string& ref = reference();
-  const std::string dir = ROOT + "/reference";
+  const std::string dir = ROOT + "/" + reference_dir();
   write(dir + "/half.toml",
         "base = \"base.toml\"\n[design]\ntype = \"fractional\"\nfraction = 1\ncenter_points = 1\n"
         "[[factors]]\nname = \"mu_s\"\nkey = \"interactions[0].friction\"\nlow = 0.05\nhigh = 0.5\n"
