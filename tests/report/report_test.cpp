@@ -1,6 +1,7 @@
 // ft4dem report: Table 3, a tiny real study and one of its runs rendered and checked in headless
 // Chromium (every <svg> laid out with a non-zero size, no console messages), and bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -134,10 +135,14 @@ std::string tiny_base() {
 }
 
 /// A 2^2 + 1 centre study on mu_s and mu_r of the tiny bed, run for real once per test binary.
+/// CTest runs the tests that use it in parallel processes: each process runs the study in a
+/// folder of its own, the first to finish renames it into place and later ones reuse it.
 const fs::path& tiny_study() {
   static fs::path out;
   if (!out.empty()) return out;
-  const fs::path d = fresh("tiny-study");
+  const fs::path shared = fs::path(TEST_TMP_DIR) / "tiny-study";
+  if (fs::exists(shared / "done")) return out = shared / "out";
+  const fs::path d = fresh("tiny-study." + std::to_string(::getpid()));
   write(d / "base.toml", tiny_base());
   write(d / "study.toml",
         "description = \"tiny test study: 2^2 + 1 centre point on a 400-sphere bed\"\n"
@@ -149,8 +154,11 @@ const fs::path& tiny_study() {
   const int rc = sh(std::string(FT4DEM_EXE) + " study " + (d / "study.toml").string() + " --out " +
                     (d / "out").string() + " --jobs 2 --quiet > " + (d / "study.log").string() + " 2>&1");
   EXPECT_EQ(rc, 0) << read(d / "study.log");
-  out = d / "out";
-  return out;
+  if (rc != 0) return out = d / "out";
+  write(d / "done", "");
+  std::error_code ec;
+  fs::rename(d, shared, ec);  // fails harmlessly when another process got there first
+  return out = (ec ? d : shared) / "out";
 }
 
 }  // namespace
