@@ -116,8 +116,8 @@ void problems_box(HtmlPage& page, const std::vector<std::string>& problems) {
 /// The page's head lines: source, when, version.
 std::string subtitle(const std::string& what, const std::string& dir) {
   return "<p class=\"subtitle\">" + escape(what) + " <code>" + escape(dir) + "</code> — made " + now_text() +
-         " by ft4dem " + escape(VERSION) + "; figures by gnuplot; Wilkinson et al. (2017), Powder Technology "
-         "315, §3.3-4.</p>\n";
+         " by ft4dem " + escape(VERSION) + "; figures by gnuplot; Wilkinson et al. (2017), Comput. Chem. "
+         "Eng. 97, 161-174, §3.3-4.</p>\n";
 }
 
 /// Writes OUT/report.html with the problems box right under the title; returns the path.
