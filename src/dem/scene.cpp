@@ -15,21 +15,42 @@ namespace ft4dem::dem {
 
 namespace fs = std::filesystem;
 
+Material read_material(io::ConfigTable& m, const std::string& name) {
+  Material mat;
+  mat.name = name;
+  mat.youngs_modulus = m.get_double("youngs_modulus");
+  m.require(mat.youngs_modulus > 0.0, "youngs_modulus", "must be > 0 Pa");
+  mat.poisson_ratio = m.get_double("poisson_ratio");
+  m.require(mat.poisson_ratio > -1.0 && mat.poisson_ratio < 0.5, "poisson_ratio",
+            "must be in (-1, 0.5)");
+  mat.density = m.get_double("density");
+  m.require(mat.density > 0.0, "density", "must be > 0 kg/m3");
+  m.finish();
+  return mat;
+}
+
+Interaction read_interaction_params(io::ConfigTable& it) {
+  Interaction in;
+  in.restitution = it.get_double("restitution");
+  it.require(in.restitution > 0.0 && in.restitution <= 1.0, "restitution", "must be in (0, 1]");
+  in.friction = it.get_double("friction", 0.0);
+  it.require(in.friction >= 0.0, "friction", "must be >= 0");
+  in.rolling_friction = it.get_double("rolling_friction", 0.0);
+  it.require(in.rolling_friction >= 0.0, "rolling_friction", "must be >= 0");
+  const std::string model = it.get_choice("rolling_model", {"cdt", "epsd", "none"}, "cdt");
+  in.rolling_model = model == "cdt"    ? RollingModel::cdt
+                     : model == "epsd" ? RollingModel::epsd
+                                       : RollingModel::none;
+  in.cohesion_energy_density = it.get_double("cohesion_energy_density", 0.0);
+  it.require(in.cohesion_energy_density >= 0.0, "cohesion_energy_density", "must be >= 0 J/m3");
+  return in;
+}
+
 void read_materials(io::ConfigTable& root, Simulation& sim) {
   io::ConfigTable mats = root.table("materials");
   for (const std::string& name : mats.keys()) {
     io::ConfigTable m = mats.table(name);
-    Material mat;
-    mat.name = name;
-    mat.youngs_modulus = m.get_double("youngs_modulus");
-    m.require(mat.youngs_modulus > 0.0, "youngs_modulus", "must be > 0 Pa");
-    mat.poisson_ratio = m.get_double("poisson_ratio");
-    m.require(mat.poisson_ratio > -1.0 && mat.poisson_ratio < 0.5, "poisson_ratio",
-              "must be in (-1, 0.5)");
-    mat.density = m.get_double("density");
-    m.require(mat.density > 0.0, "density", "must be > 0 kg/m3");
-    m.finish();
-    sim.add_material(mat);
+    sim.add_material(read_material(m, name));
   }
 }
 
@@ -41,18 +62,7 @@ void read_interactions(io::ConfigTable& root, Simulation& sim) {
     it.require(a >= 0, "materials", "\"" + names[0] + "\" is not a [materials] entry");
     it.require(b >= 0, "materials", "\"" + names[1] + "\" is not a [materials] entry");
     it.require(!sim.has_interaction(a, b), "materials", "this pair already has an interaction");
-    Interaction in;
-    in.restitution = it.get_double("restitution");
-    it.require(in.restitution > 0.0 && in.restitution <= 1.0, "restitution", "must be in (0, 1]");
-    in.friction = it.get_double("friction", 0.0);
-    it.require(in.friction >= 0.0, "friction", "must be >= 0");
-    in.rolling_friction = it.get_double("rolling_friction", 0.0);
-    it.require(in.rolling_friction >= 0.0, "rolling_friction", "must be >= 0");
-    const std::string model = it.get_choice("rolling_model", {"cdt", "epsd", "none"}, "cdt");
-    in.rolling_model = model == "cdt" ? RollingModel::cdt
-                       : model == "epsd" ? RollingModel::epsd : RollingModel::none;
-    in.cohesion_energy_density = it.get_double("cohesion_energy_density", 0.0);
-    it.require(in.cohesion_energy_density >= 0.0, "cohesion_energy_density", "must be >= 0 J/m3");
+    const Interaction in = read_interaction_params(it);
     it.finish();
     sim.set_interaction(a, b, in);
   }

@@ -8,6 +8,11 @@
 
 namespace ft4dem::dem {
 
+/// Reads one [materials.NAME] table (the caller passes the name).
+Material read_material(io::ConfigTable& table, const std::string& name);
+/// Reads the contact parameters of one [[interactions]] entry (not its `materials` key) and
+/// checks their ranges; the caller calls finish().
+Interaction read_interaction_params(io::ConfigTable& entry);
 /// Reads [[interactions]] entries into the simulation (materials must already be added).
 void read_interactions(io::ConfigTable& root, Simulation& sim);
 /// Reads [materials.NAME] tables.

@@ -41,8 +41,17 @@ std::string fmt(const Vec3& v) {
 }
 }  // namespace
 
-Simulation::Simulation(SimulationOptions options) : options_(options) {
-  if (options_.threads > 0) omp_set_num_threads(options_.threads);
+Simulation::Simulation(SimulationOptions options) : options_(options) {}
+
+void Simulation::choose_threads() {
+  // As configured, or one per PARTICLES_PER_THREAD particles (parallel regions cost more than
+  // they save on small systems). Results do not depend on the choice.
+  const std::size_t cores = static_cast<std::size_t>(std::max(1, omp_get_num_procs()));
+  threads_ = options_.threads > 0
+                 ? options_.threads
+                 : static_cast<int>(std::clamp<std::size_t>(p_.size() / PARTICLES_PER_THREAD,
+                                                           1, cores));
+  omp_set_num_threads(threads_);
 }
 
 int Simulation::add_material(const Material& m) {
@@ -204,6 +213,7 @@ void Simulation::initialize() {
   }
   wall_loads_.assign(walls_.size(), {});
   update_walls(time_);
+  choose_threads();
   rebuild();
   initialized_ = true;
   // Forces at the current state. A force evaluation also advances the contact history (the
@@ -744,6 +754,7 @@ void Simulation::load_state(std::istream& is) {
   for (double r : p_.radius) r_min = std::min(r_min, r);
   skin_ = options_.skin > 0.0 ? options_.skin : 0.5 * (std::isfinite(r_min) ? r_min : 1.0);
   choose_law();
+  choose_threads();
   wall_loads_.assign(walls_.size(), {});
   // Poses at the last build, then the list from the positions at the last build.
   p_.x = x_build;

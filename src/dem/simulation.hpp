@@ -22,7 +22,9 @@ struct SimulationOptions {
   double max_overlap_fraction = 0.2;  ///< of the smaller radius; beyond it the run stops
   LawOptions law;
   bool rolling_reaction_on_walls = false;  ///< add rolling torques' reaction to wall torque
-  int threads = 0;                   ///< 0 = OpenMP default
+  /// OpenMP threads; 0 = automatic: one per PARTICLES_PER_THREAD particles, at most the cores
+  /// OpenMP offers (a 1,700-sphere FT4 bed runs faster on one thread than on two).
+  int threads = 0;
 };
 
 /// One contact, for output.
@@ -38,6 +40,10 @@ struct ContactRecord {
 class Simulation {
  public:
   explicit Simulation(SimulationOptions options);
+
+  static constexpr std::size_t PARTICLES_PER_THREAD = 4000;
+  /// Threads the force loop uses (set when the simulation is initialised).
+  int threads() const { return threads_; }
 
   int add_material(const Material& m);
   int material_index(const std::string& name) const;  ///< -1 if unknown
@@ -109,6 +115,7 @@ class Simulation {
 
   void initialize();
   void choose_law();
+  void choose_threads();
   void update_walls(double t);
   bool needs_rebuild() const;
   void rebuild();
@@ -140,6 +147,7 @@ class Simulation {
   long steps_ = 0;
   double skin_ = 0.0;
   bool initialized_ = false;
+  int threads_ = 1;
   ForceFn force_fn_ = nullptr;
 
   // Neighbour state.

@@ -41,17 +41,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
   io::ConfigTable mats = root.table("materials");
   for (const std::string& name : mats.keys()) {
     io::ConfigTable m = mats.table(name);
-    dem::Material mat;
-    mat.name = name;
-    mat.youngs_modulus = m.get_double("youngs_modulus");
-    m.require(mat.youngs_modulus > 0.0, "youngs_modulus", "must be > 0 Pa");
-    mat.poisson_ratio = m.get_double("poisson_ratio");
-    m.require(mat.poisson_ratio > -1.0 && mat.poisson_ratio < 0.5, "poisson_ratio",
-              "must be in (-1, 0.5)");
-    mat.density = m.get_double("density");
-    m.require(mat.density > 0.0, "density", "must be > 0 kg/m3");
-    m.finish();
-    c.materials.push_back(mat);
+    c.materials.push_back(dem::read_material(m, name));
   }
   mats.finish();
 
@@ -66,19 +56,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     for (const auto& o : c.interactions)
       it.require(!((o.a == e.a && o.b == e.b) || (o.a == e.b && o.b == e.a)), "materials",
                  "this pair already has an interaction");
-    auto& in = e.params;
-    in.restitution = it.get_double("restitution");
-    it.require(in.restitution > 0.0 && in.restitution <= 1.0, "restitution", "must be in (0, 1]");
-    in.friction = it.get_double("friction", 0.0);
-    it.require(in.friction >= 0.0, "friction", "must be >= 0");
-    in.rolling_friction = it.get_double("rolling_friction", 0.0);
-    it.require(in.rolling_friction >= 0.0, "rolling_friction", "must be >= 0");
-    const std::string model = it.get_choice("rolling_model", {"cdt", "epsd", "none"}, "cdt");
-    in.rolling_model = model == "cdt"    ? dem::RollingModel::cdt
-                       : model == "epsd" ? dem::RollingModel::epsd
-                                         : dem::RollingModel::none;
-    in.cohesion_energy_density = it.get_double("cohesion_energy_density", 0.0);
-    it.require(in.cohesion_energy_density >= 0.0, "cohesion_energy_density", "must be >= 0 J/m3");
+    e.params = dem::read_interaction_params(it);
     it.finish();
     c.interactions.push_back(e);
   }

@@ -613,7 +613,7 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
   j["time_step_s"] = out.time_step;
   j["steps"] = out.steps;
   j["wall_time_s"] = out.wall_time;
-  j["threads"] = options.threads > 0 ? options.threads : omp_get_max_threads();
+  j["threads"] = sim.threads();
   j["blade_triangles"] = blade.size();
   j["stages"] = json::array();
   for (const auto& s : out.stages)

@@ -9,7 +9,7 @@
 namespace ft4dem::ft4 {
 
 struct RunOptions {
-  int threads = 0;        ///< OpenMP threads, 0 = all
+  int threads = 0;        ///< OpenMP threads, 0 = automatic (see dem::SimulationOptions)
   bool progress = true;   ///< progress bar with ETA on stderr
   bool resume = true;     ///< continue from DIR/checkpoint.bin when it matches the configuration
 };
