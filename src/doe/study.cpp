@@ -339,6 +339,10 @@ toml::table point_config(const toml::table& base, const Study& study, const Desi
   for (std::size_t i = 0; i < study.factors.size(); ++i)
     set_number_at_path(t, study.factors[i].key, point.natural[i]);
   set_integer_at_path(t, SEED_KEY, point.seed);
+  // The point's configuration lives in points/NNN/: relative paths in the base (a blade STL, a
+  // prepared bed) stay relative to the base's own folder.
+  if (!t.contains("base_dir"))
+    t.insert_or_assign("base_dir", fs::absolute(fs::path(study.base)).parent_path().string());
   return t;
 }
 

@@ -1,6 +1,7 @@
 #include "ft4/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "dem/scene.hpp"
@@ -14,6 +15,14 @@ int Ft4Config::material_index(const std::string& name) const {
   return -1;
 }
 
+std::string Ft4Config::resolve_path(const std::string& path) const {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  const std::filesystem::path dir =
+      base_dir.empty() ? std::filesystem::path(file).parent_path() : std::filesystem::path(base_dir);
+  return (dir / p).string();
+}
+
 Ft4Config read_ft4_config(const std::string& path) {
   const toml::table doc = io::parse_toml_file(path);
   return read_ft4_config(doc, path);
@@ -23,6 +32,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
   Ft4Config c;
   c.file = path;
   io::ConfigTable root(doc, path, "");
+  c.base_dir = root.get_string("base_dir", "");
 
   if (auto s = root.optional_table("simulation")) {
     const bool has_dt = s->has("time_step");
@@ -216,6 +226,7 @@ const char* boolean(bool b) { return b ? "true" : "false"; }
 std::string resolved_toml(const Ft4Config& c) {
   std::ostringstream o;
   o << "# ft4dem run configuration, resolved: every default filled in. SI units.\n\n";
+  if (!c.base_dir.empty()) o << "base_dir = " << str(c.base_dir) << "  # relative paths start here\n\n";
   o << "[simulation]\n";
   if (c.time_step > 0.0) o << "time_step = " << num(c.time_step) << "  # s\n";
   else o << "time_step_fraction = " << num(c.time_step_fraction) << "  # of the Rayleigh time\n";

@@ -73,7 +73,14 @@ struct Ft4Config {
   double vtk_interval = 0.5;         ///< s of simulated time; 0 = no VTK
   double checkpoint_interval = 60.0; ///< s of wall time; 0 = no checkpoints
 
+  /// Folder that relative paths (blade.stl, bed.load, bed.save) are relative to: the top-level
+  /// key `base_dir` when given (the study runner sets it to the base configuration's folder, as
+  /// point configurations live elsewhere), else the folder of this file.
+  std::string base_dir;
+
   int material_index(const std::string& name) const;
+  /// A path of the configuration, resolved against base_dir (absolute paths unchanged).
+  std::string resolve_path(const std::string& path) const;
   double blade_radius() const { return 0.5 * blade.diameter; }
 };
 

@@ -311,9 +311,7 @@ dem::TriangleMesh blade_mesh(const Ft4Config& c) {
   tr.rotation_axis = normalized(c.blade_stl_rotate_axis);
   tr.rotation_angle = c.blade_stl_rotate_angle;
   tr.translation = c.blade_stl_translate;
-  fs::path p(c.blade_stl);
-  if (p.is_relative()) p = fs::path(c.file).parent_path() / p;
-  return dem::read_stl(p.string(), tr);
+  return dem::read_stl(c.resolve_path(c.blade_stl), tr);
 }
 
 RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOptions& options) {
@@ -361,8 +359,7 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
   }
   if (!resumed) {
     if (!c.bed_load.empty()) {
-      fs::path p(c.bed_load);
-      if (p.is_relative()) p = fs::path(c.file).parent_path() / p;
+      const fs::path p = c.resolve_path(c.bed_load);
       std::ifstream f(p, std::ios::binary);
       if (!f) throw InputError(c.file + ": bed.load: cannot open \"" + p.string() + "\"");
       get(f, st.bed_height);
@@ -496,8 +493,7 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
     st.bed_height = c.split ? std::min(c.split_height, st.bed_top) : st.bed_top;
     if (P.size() == 0) throw InputError(c.file + ": bed: no particles left below the split height");
     if (!c.bed_save.empty()) {
-      fs::path p(c.bed_save);
-      if (p.is_relative()) p = fs::path(c.file).parent_path() / p;
+      const fs::path p = c.resolve_path(c.bed_save);
       std::ostringstream os(std::ios::binary);
       put(os, st.bed_height);
       put(os, st.bed_mass);

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include "dem/geometry/stl.hpp"
+#include "ft4/blade.hpp"
 #include "tiny_config.hpp"
 
 namespace fs = std::filesystem;
@@ -111,4 +113,36 @@ TEST(Ft4Study, KilledAndResumedStudyGivesTheSameResults) {
             0)
       << slurp(mpi.string() + ".log");
   EXPECT_EQ(results(mpi), expected);
+}
+
+TEST(Ft4Study, RelativePathsInTheBaseAreRelativeToTheBaseNotThePointFolder) {
+  // A user's blade STL next to the base configuration, named by a relative path.
+  const fs::path dir = fs::path(TMP) / "study_stl";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "configs");
+  ft4dem::dem::write_stl_binary(ft4dem::ft4::make_blade(), (dir / "configs" / "my_blade.stl").string());
+  std::string base = ft4test::tiny_config(0.001, 60.0, 0.3);
+  base.replace(base.find("[blade]\n"), 8, "[blade]\nstl = \"my_blade.stl\"\n");
+  ft4test::write_text((dir / "configs" / "base.toml").string(), base);
+  const std::string study = ft4test::write_text((dir / "study.toml").string(), R"(
+base = "configs/base.toml"
+[design]
+type = "full"
+center_points = 0
+[[factors]]
+name = "mu_s"
+key = "interactions[0].friction"
+low = 0.1
+high = 0.5
+)");
+  const fs::path out = dir / "out";
+  ASSERT_EQ(run_shell(std::string(FT4DEM_BINARY) + " study " + study + " --out " + out.string() +
+                      " --jobs 2 --threads 2 --quiet > " + out.string() + ".log 2>&1"),
+            0)
+      << slurp(out.string() + ".log") << slurp(out / "points" / "001" / "log.txt");
+  const std::string res = results(out);
+  EXPECT_NE(res.find("\n1,0.1,"), std::string::npos) << res;
+  EXPECT_EQ(res.find("failed"), std::string::npos) << res;
+  EXPECT_NE(slurp(out / "points" / "001" / "config.resolved.toml").find("stl = \"my_blade.stl\""),
+            std::string::npos);
 }
