@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "dem/geometry/triangle_mesh.hpp"
+#include "../common/meshes.hpp"
 
 namespace ft4dem::test {
 
@@ -32,21 +33,6 @@ inline std::string input_error_of(const std::function<void()>& f) {
 inline std::string reference_file(const std::string& name) {
   const std::string path = std::string(FT4DEM_REFERENCE_DIR) + "/" + name;
   return std::filesystem::exists(path) ? path : std::string();
-}
-
-/// A flat square mesh in z = 0 of n x n cells of size h, each split along the same diagonal,
-/// so that every interior vertex is shared by six triangles. Normals +z.
-inline dem::TriangleMesh flat_grid(int n, double h) {
-  dem::TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.vertices.push_back({i * h, j * h, 0.0});
-  auto id = [n](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
 }
 
 /// An axis-aligned box [lo, hi] as 12 outward triangles.

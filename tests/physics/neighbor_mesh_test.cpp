@@ -7,6 +7,7 @@
 #include "dem/geometry/mesh_grid.hpp"
 #include "dem/neighbor/pair_list.hpp"
 #include "physics_util.hpp"
+#include "../common/meshes.hpp"
 
 namespace ft4dem::physics_test {
 namespace {
@@ -38,20 +39,7 @@ TEST(PhysicsNeighbor, CellGridEqualsBruteForce) {
   }
 }
 
-/// A flat square mesh z = 0 of n x n cells of size h, split along the same diagonal, so that
-/// each interior vertex is shared by six triangles. Normals +z.
-dem::TriangleMesh flat_grid(int n, double h) {
-  dem::TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.vertices.push_back({i * h, j * h, 0.0});
-  auto id = [n](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
-}
+using test::flat_grid;
 
 Wall mesh_wall(const std::string& name, int material, dem::TriangleMesh mesh, double cell) {
   Wall w;
