@@ -7,6 +7,7 @@
 #include "analysis/analyze.hpp"
 #include "analysis/summary.hpp"
 #include "core/error.hpp"
+#include "../common/tmp_dir.hpp"
 
 using namespace ft4dem::analysis;
 
@@ -208,7 +209,7 @@ TEST(AnalysisInput, PaperStyleFormatsLikeTables4And5) {
 
 TEST(AnalysisInput, WriteOutputsWritesJsonAndCsvTables) {
   const auto t = CsvTable::parse(factorial_csv(), "f.csv");
-  const std::string dir = std::string(TEST_TMP_DIR) + "/out_synthetic";
+  const std::string dir = ft4test::tmp_dir() + "/out_synthetic";
   write_outputs(analyze(t, xyz_options()), dir);
   for (const char* f : {"analysis.json", "tables.txt", "models.csv", "terms.csv", "elimination.csv",
                         "fits.csv", "pca_loadings.csv", "pca_scores.csv"}) {

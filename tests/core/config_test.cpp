@@ -3,13 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "io/config.hpp"
+#include "../common/tmp_dir.hpp"
 
 using ft4dem::InputError;
 using ft4dem::io::ConfigTable;
 
 namespace {
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = std::string(TEST_TMP_DIR) + "/" + name;
+  const std::string path = ft4test::tmp_dir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }

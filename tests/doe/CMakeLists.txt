@@ -9,7 +9,7 @@ target_link_libraries(test_doe PRIVATE ft4dem_doe GTest::gtest_main)
 add_dependencies(test_doe ft4dem fake_runner)
 find_program(FT4DEM_MPIRUN NAMES mpirun)
 target_compile_definitions(test_doe PRIVATE
-  TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  TEST_TMP_BASE="${CMAKE_CURRENT_BINARY_DIR}"
   FAKE_RUNNER="$<TARGET_FILE:fake_runner>"
   FT4DEM_EXE="$<TARGET_FILE:ft4dem>"
   MPIRUN="${FT4DEM_MPIRUN}")

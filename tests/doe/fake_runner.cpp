@@ -2,7 +2,9 @@
 // writes DIR/summary.json whose BFE is a fixed function of the configuration's numbers.
 //   [fake] sleep_s = 0.2     in the configuration: sleep before finishing
 //   FAKE_FAIL=003,005        fail (exit 3) in those point folders
-//   FAKE_LOG=path            append "folder rank threads" for each run
+//   FAKE_LOG=path            append "folder rank threads running" for each run, where
+//                            `running` counts the fake runs alive at its start (each one
+//                            holds a file in path.running/ while it runs)
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -53,10 +55,20 @@ int main(int argc, char** argv) {
   }
   const std::string folder = std::filesystem::path(dir).filename().string();
   std::cout << "fake run of " << folder << " with " << threads << " threads\n";
+  std::filesystem::path alive;
   if (const char* log = std::getenv("FAKE_LOG")) {
+    // Mark this run alive, then count the marks: a mark seen belongs to a run that was
+    // alive at the same moment as this one, so the count never exceeds the true concurrency.
+    const std::filesystem::path running = std::string(log) + ".running";
+    std::error_code ec;
+    std::filesystem::create_directories(running, ec);
+    alive = running / (folder + "." + std::to_string(::getpid()));
+    std::ofstream(alive) << "alive\n";
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(running, ec)) n += e.is_regular_file(ec);
     const char* rank = std::getenv("FT4DEM_STUDY_RANK");
-    const std::string line =
-        folder + " " + (rank ? rank : "-") + " " + std::to_string(threads) + "\n";
+    const std::string line = folder + " " + (rank ? rank : "-") + " " + std::to_string(threads) +
+                             " " + std::to_string(n) + "\n";
     const int fd = ::open(log, O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       [[maybe_unused]] auto n = ::write(fd, line.data(), line.size());
@@ -65,6 +77,10 @@ int main(int argc, char** argv) {
   }
   const double sleep_s = t["fake"]["sleep_s"].value_or(0.0);
   std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
+  if (!alive.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(alive, ec);
+  }
   if (const char* fail = std::getenv("FAKE_FAIL")) {
     std::stringstream ss(fail);
     for (std::string f; std::getline(ss, f, ',');)

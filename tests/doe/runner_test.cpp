@@ -18,13 +18,14 @@
 #include <gtest/gtest.h>
 
 #include "doe/runner.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace fs = std::filesystem;
 using Env = std::vector<std::pair<std::string, std::string>>;
 
 namespace {
 
-const std::string ROOT = std::string(TEST_TMP_DIR) + "/runner_test";
+const std::string ROOT = ft4test::tmp_dir() + "/runner_test";
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -122,7 +123,7 @@ int kill_after(pid_t pid, const std::string& out, int at_least) {
   return summaries(out);
 }
 
-/// Lines "folder rank threads" the fake runner logged.
+/// Lines "folder rank threads running" the fake runner logged.
 std::vector<std::vector<std::string>> fake_log(const std::string& dir) {
   std::vector<std::vector<std::string>> out;
   std::istringstream in(read_text(dir + "/fake_log.txt"));
@@ -235,13 +236,18 @@ TEST(DoeRunner, FailedPointIsRecordedOthersGoOnAndRetryFixesIt) {
 
 TEST(DoeRunner, JobsRunPointsAtOnceAndDivideThreads) {
   const std::string dir = make_study("jobs");
-  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run(study_args(dir, {"--jobs", "4", "--threads", "8", "--quiet"}), fake_env(dir),
                 dir + "/log.txt"),
             0);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(secs, 1.8) << "10 points of 0.25 s, 4 at once";  // serial: 2.5 s
-  for (const auto& l : fake_log(dir)) EXPECT_EQ(l.at(2), "2");
+  // Each fake run logs how many runs were alive at its start (10 points of 0.25 s): with four
+  // jobs some overlap, and never more than four. No clock is read, so load cannot fail it.
+  int most = 0;
+  for (const auto& l : fake_log(dir)) {
+    EXPECT_EQ(l.at(2), "2");
+    most = std::max(most, std::stoi(l.at(3)));
+  }
+  EXPECT_GE(most, 2) << "no two points ran at once";
+  EXPECT_LE(most, 4) << "more points at once than --jobs";
   EXPECT_EQ(read_text(dir + "/out/results.csv"), reference());
   EXPECT_EQ(read_text(dir + "/log.txt"), "");  // --quiet
 }

@@ -9,13 +9,14 @@
 #include "core/error.hpp"
 #include "doe/study.hpp"
 #include "io/config.hpp"
+#include "../common/tmp_dir.hpp"
 
 using ft4dem::InputError;
 using namespace ft4dem::doe;
 
 namespace {
 
-const std::string DIR = std::string(TEST_TMP_DIR) + "/study_test";
+const std::string DIR = ft4test::tmp_dir() + "/study_test";
 
 std::string write(const std::string& name, const std::string& text) {
   std::filesystem::create_directories(DIR);

@@ -4,5 +4,5 @@ add_dependencies(test_ft4 ft4dem)
 target_compile_definitions(test_ft4 PRIVATE
   FT4DEM_BINARY="$<TARGET_FILE:ft4dem>"
   FT4DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  TEST_TMP_BASE="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(test_ft4 PROPERTIES TIMEOUT 600)

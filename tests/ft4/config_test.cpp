@@ -5,12 +5,13 @@
 #include "core/error.hpp"
 #include "ft4/config.hpp"
 #include "tiny_config.hpp"
+#include "../common/tmp_dir.hpp"
 
 using ft4dem::InputError;
 using ft4dem::ft4::read_ft4_config;
 
 namespace {
-const std::string TMP = TEST_TMP_DIR;
+const std::string TMP = ft4test::tmp_dir();
 
 std::string error_of(const std::string& text) {
   const std::string path = ft4test::write_text(TMP + "/bad.toml", text);

@@ -16,6 +16,7 @@
 
 #include "ft4/run.hpp"
 #include "tiny_config.hpp"
+#include "../common/tmp_dir.hpp"
 
 extern char** environ;
 
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-const std::string TMP = TEST_TMP_DIR;
+const std::string TMP = ft4test::tmp_dir();
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -70,12 +71,19 @@ bool wait_for_stroke_checkpoint(const fs::path& dir, pid_t pid, double timeout_s
   return false;
 }
 
-/// The uninterrupted reference run, shared by the tests. CTest runs each test in its own
-/// process, possibly at the same time: the first to finish renames its run into place.
+/// The uninterrupted reference run, shared by the tests of one build of this binary. CTest
+/// runs each test in its own process, possibly at the same time: each computes the run in its
+/// own scratch folder and the first to finish renames it into place. The folder is named for
+/// the binary's modification time, so a rebuilt binary never reuses a stale reference.
 const fs::path& reference_run() {
   static const fs::path dir = [] {
-    const fs::path d = fs::path(TMP) / "reference";
+    const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
+    const fs::path d = fs::path(TEST_TMP_BASE) / ("reference." + std::to_string(built));
     if (fs::exists(d / "summary.json")) return d;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(TEST_TMP_BASE, ec))  // references of old builds
+      if (e.path().filename().string().rfind("reference.", 0) == 0 && e.path() != d)
+        fs::remove_all(e.path(), ec);
     const std::string tag = std::to_string(getpid());
     const fs::path mine = fs::path(TMP) / ("reference." + tag);
     fs::remove_all(mine);
@@ -85,7 +93,6 @@ const fs::path& reference_run() {
     o.progress = false;
     o.threads = 2;
     ft4dem::ft4::run_ft4(ft4dem::ft4::read_ft4_config(cfg), mine.string(), o);
-    std::error_code ec;
     fs::rename(mine, d, ec);  // fails harmlessly when another test got there first
     if (ec) fs::remove_all(mine);
     return d;

@@ -14,11 +14,12 @@
 #include "dem/geometry/stl.hpp"
 #include "ft4/blade.hpp"
 #include "tiny_config.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-const std::string TMP = TEST_TMP_DIR;
+const std::string TMP = ft4test::tmp_dir();
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

@@ -8,10 +8,11 @@
 #include "core/error.hpp"
 #include "dem/geometry/triangle_mesh.hpp"
 #include "../common/meshes.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace ft4dem::test {
 
-inline std::string tmp_path(const std::string& name) { return std::string(TEST_TMP_DIR) + "/" + name; }
+inline std::string tmp_path(const std::string& name) { return ft4test::tmp_dir() + "/" + name; }
 
 inline std::string write_text(const std::string& name, const std::string& text) {
   const std::string path = tmp_path(name);

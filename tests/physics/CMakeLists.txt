@@ -5,6 +5,6 @@ file(GLOB FT4DEM_PHYSICS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_t
 add_executable(test_physics ${FT4DEM_PHYSICS_TESTS})
 target_link_libraries(test_physics PRIVATE ft4dem_dem ft4dem_warnings GTest::gtest_main)
 target_compile_definitions(test_physics PRIVATE
-  TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  TEST_TMP_BASE="${CMAKE_CURRENT_BINARY_DIR}"
   FT4DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_physics DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "dem/simulation.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace ft4dem::physics_test {
 
@@ -144,7 +145,7 @@ inline double hertz_overlap(double y_eff, double r_eff, double f) {
 }
 
 inline std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = std::string(TEST_TMP_DIR) + "/" + name;
+  const std::string path = ft4test::tmp_dir() + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }

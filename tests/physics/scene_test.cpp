@@ -6,6 +6,7 @@
 
 #include "dem/scene.hpp"
 #include "physics_util.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace ft4dem::physics_test {
 namespace {
@@ -31,7 +32,7 @@ TEST(PhysicsScene, ExamplesLoad) {
 TEST(PhysicsScene, NormalImpactExampleReboundsAtRestitution) {
   dem::SceneRun run;
   Simulation sim = dem::load_scene(example("normal_impact.toml"), run, 1);
-  const std::string out = std::string(TEST_TMP_DIR) + "/scene_normal_impact";
+  const std::string out = ft4test::tmp_dir() + "/scene_normal_impact";
   dem::run_scene(sim, run, out, false);
   std::ifstream f(out + "/particles.csv");
   std::string line, last;

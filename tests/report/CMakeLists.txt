@@ -11,7 +11,7 @@ else()
   set(_fake "")
 endif()
 target_compile_definitions(test_report PRIVATE
-  TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  TEST_TMP_BASE="${CMAKE_CURRENT_BINARY_DIR}"
   SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FT4DEM_EXE="$<TARGET_FILE:ft4dem>"
   FAKE_RUNNER="${_fake}")

@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "report/html.hpp"
 #include "report/report.hpp"
+#include "../common/tmp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace ft4dem::report;
@@ -30,7 +31,7 @@ std::string read(const fs::path& p) {
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::path(TEST_TMP_DIR) / name;
+  const fs::path d = fs::path(ft4test::tmp_dir()) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -61,10 +62,11 @@ struct BrowserCheck {
 
 /// Opens a copy of `html` with a test-only script that measures every <svg> and writes the
 /// result into the DOM; reads it back with --dump-dom, collects "CONSOLE" lines from the log,
-/// and keeps a 1280x4000 screenshot next to the report (<name>.png in the build folder).
+/// and keeps a 1280x4000 screenshot as a test artefact (<name>.png in build/tests/report,
+/// where it outlives the test process's scratch folder).
 BrowserCheck check_in_chromium(const fs::path& html, const std::string& name) {
   BrowserCheck c;
-  const fs::path dir = fs::path(TEST_TMP_DIR) / ("chromium-" + name);
+  const fs::path dir = fs::path(ft4test::tmp_dir()) / ("chromium-" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string page = read(html);
@@ -80,7 +82,7 @@ BrowserCheck check_in_chromium(const fs::path& html, const std::string& name) {
   const std::string base = "timeout 180 " + std::string(CHROMIUM) + CHROMIUM_FLAGS;
   sh(base + " --user-data-dir=" + (dir / "profile1").string() + " --virtual-time-budget=5000 --dump-dom file://" +
      copy.string() + " >" + (dir / "dom.html").string() + " 2>" + (dir / "log1.txt").string());
-  const fs::path png = fs::path(TEST_TMP_DIR) / (name + ".png");
+  const fs::path png = fs::path(TEST_TMP_BASE) / (name + ".png");  // kept after the run
   fs::remove(png);
   sh(base + " --user-data-dir=" + (dir / "profile2").string() + " --screenshot=" + png.string() +
      " --window-size=1280,4000 file://" + html.string() + " >/dev/null 2>" + (dir / "log2.txt").string());
@@ -140,7 +142,7 @@ std::string tiny_base() {
 const fs::path& tiny_study() {
   static fs::path out;
   if (!out.empty()) return out;
-  const fs::path shared = fs::path(TEST_TMP_DIR) / "tiny-study";
+  const fs::path shared = fs::path(ft4test::tmp_dir()) / "tiny-study";
   if (fs::exists(shared / "done")) return out = shared / "out";
   const fs::path d = fresh("tiny-study." + std::to_string(::getpid()));
   write(d / "base.toml", tiny_base());
@@ -197,7 +199,7 @@ TEST(ReportStudy, TinyRealStudyHasEveryPartAndRendersInChromium) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   const fs::path& study = tiny_study();
   ReportOptions o;
-  o.out_dir = (fs::path(TEST_TMP_DIR) / "tiny-study-report").string();
+  o.out_dir = (fs::path(ft4test::tmp_dir()) / "tiny-study-report").string();
   const ReportOutcome r = make_report(study.string(), o);
   EXPECT_EQ(r.kind, FolderKind::study);
   EXPECT_EQ(r.completeness, Completeness::complete);
@@ -222,7 +224,7 @@ TEST(ReportRun, SingleRunHasSummaryTracesAndBed) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   const fs::path run = tiny_study() / "points" / "001";
   ReportOptions o;
-  o.out_dir = (fs::path(TEST_TMP_DIR) / "tiny-run-report").string();
+  o.out_dir = (fs::path(ft4test::tmp_dir()) / "tiny-run-report").string();
   const ReportOutcome r = make_report(run.string(), o);
   EXPECT_EQ(r.kind, FolderKind::run);
   EXPECT_EQ(r.completeness, Completeness::complete);

@@ -1,0 +1,33 @@
+#pragma once
+// The scratch folder of one test process: TEST_TMP_BASE/run.<pid>. CTest runs the tests of a
+// binary as separate processes in parallel (`ctest -j`), so a folder shared by two tests
+// would let one truncate a file the other is reading. Folders of processes that have ended
+// are removed when a new process first asks for its own.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <filesystem>
+#include <string>
+
+namespace ft4test {
+
+inline const std::string& tmp_dir() {
+  static const std::string dir = [] {
+    namespace fs = std::filesystem;
+    const fs::path base = TEST_TMP_BASE;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(base, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("run.", 0) != 0) continue;
+      const pid_t pid = static_cast<pid_t>(std::atol(name.c_str() + 4));
+      if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    }
+    const fs::path mine = base / ("run." + std::to_string(::getpid()));
+    fs::create_directories(mine);
+    return mine.string();
+  }();
+  return dir;
+}
+
+}  // namespace ft4test
