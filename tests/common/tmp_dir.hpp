@@ -1,5 +1,6 @@
 #pragma once
-// The scratch folder of one test process: TEST_TMP_BASE/run.<pid>. CTest runs the tests of a
+// The scratch folder of one test process: TEST_TMP_BASE/run.<pid>; and a folder that the test
+// processes of one build share (shared_dir). CTest runs the tests of a
 // binary as separate processes in parallel (`ctest -j`), so a folder shared by two tests
 // would let one truncate a file the other is reading. Folders of processes that have ended
 // are removed when a new process first asks for its own.
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -28,6 +30,22 @@ inline const std::string& tmp_dir() {
     return mine.string();
   }();
   return dir;
+}
+
+/// TEST_TMP_BASE/<name>.<build>, where <build> is the modification time of `built_from` (the
+/// binary whose output the folder holds): a result computed once and shared by the test
+/// processes of one build, never reused after a rebuild. The caller fills it by renaming a
+/// finished folder into place; folders of other builds are removed here.
+inline std::filesystem::path shared_dir(const std::string& name, const std::string& built_from) {
+  namespace fs = std::filesystem;
+  const auto built = fs::last_write_time(built_from).time_since_epoch().count();
+  const fs::path d = fs::path(TEST_TMP_BASE) / (name + "." + std::to_string(built));
+  if (fs::exists(d)) return d;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(TEST_TMP_BASE, ec))
+    if (e.path().filename().string().rfind(name + ".", 0) == 0 && e.path() != d)
+      fs::remove_all(e.path(), ec);
+  return d;
 }
 
 }  // namespace ft4test

@@ -35,9 +35,12 @@ std::string slurp(const fs::path& p) {
 
 json summary_of(const fs::path& dir) { return json::parse(slurp(dir / "summary.json")); }
 
-/// Starts `ft4dem run config --out dir --quiet`; returns the child's pid.
-pid_t start_run(const std::string& config, const std::string& dir) {
-  std::vector<std::string> args = {FT4DEM_BINARY, "run", config, "--out", dir, "--quiet", "--threads", "2"};
+/// Starts `ft4dem run config --out dir --quiet --threads T`; returns the child's pid. The runs
+/// here use one thread: CTest runs two tests at once on CI's two cores, and a second OpenMP
+/// thread on a busy core makes a 420-sphere run ~7x slower (45 s against 6 s, measured).
+pid_t start_run(const std::string& config, const std::string& dir, int threads = 1) {
+  std::vector<std::string> args = {FT4DEM_BINARY, "run", config, "--out", dir, "--quiet",
+                                   "--threads", std::to_string(threads)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -73,17 +76,11 @@ bool wait_for_stroke_checkpoint(const fs::path& dir, pid_t pid, double timeout_s
 
 /// The uninterrupted reference run, shared by the tests of one build of this binary. CTest
 /// runs each test in its own process, possibly at the same time: each computes the run in its
-/// own scratch folder and the first to finish renames it into place. The folder is named for
-/// the binary's modification time, so a rebuilt binary never reuses a stale reference.
+/// own scratch folder and the first to finish renames it into place.
 const fs::path& reference_run() {
   static const fs::path dir = [] {
-    const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
-    const fs::path d = fs::path(TEST_TMP_BASE) / ("reference." + std::to_string(built));
+    const fs::path d = ft4test::shared_dir("reference", "/proc/self/exe");
     if (fs::exists(d / "summary.json")) return d;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(TEST_TMP_BASE, ec))  // references of old builds
-      if (e.path().filename().string().rfind("reference.", 0) == 0 && e.path() != d)
-        fs::remove_all(e.path(), ec);
     const std::string tag = std::to_string(getpid());
     const fs::path mine = fs::path(TMP) / ("reference." + tag);
     fs::remove_all(mine);
@@ -91,8 +88,9 @@ const fs::path& reference_run() {
         ft4test::write_text(TMP + "/tiny_ref." + tag + ".toml", ft4test::tiny_config(0.001, 0.05));
     ft4dem::ft4::RunOptions o;
     o.progress = false;
-    o.threads = 2;
+    o.threads = 1;
     ft4dem::ft4::run_ft4(ft4dem::ft4::read_ft4_config(cfg), mine.string(), o);
+    std::error_code ec;
     fs::rename(mine, d, ec);  // fails harmlessly when another test got there first
     if (ec) fs::remove_all(mine);
     return d;
@@ -191,8 +189,10 @@ TEST(Ft4Run, SigtermSavesACheckpointExitsWithFourAndResumes) {
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 4) << slurp(d.string() + ".log");
   EXPECT_NE(slurp(d.string() + ".log").find("resume"), std::string::npos);
-  EXPECT_EQ(wait_exit(start_run(cfg, d.string())), 0);
+  // Resumed on two threads: the result is bitwise that of the one-thread reference.
+  EXPECT_EQ(wait_exit(start_run(cfg, d.string(), 2)), 0);
   EXPECT_EQ(summary_of(ref)["BFE_J"].get<double>(), summary_of(d)["BFE_J"].get<double>());
+  EXPECT_EQ(summary_of(ref)["SE_J"].get<double>(), summary_of(d)["SE_J"].get<double>());
 }
 
 TEST(Ft4Run, VtkFilesLoadInVtksOwnReader) {
@@ -235,7 +235,7 @@ TEST(Ft4Run, SavedBedReusedGivesTheSameTest) {
   load.replace(load.find("split_height"), 0, "load = \"" + bed + "\"\n");
   ft4dem::ft4::RunOptions o;
   o.progress = false;
-  o.threads = 2;
+  o.threads = 1;
   const auto sa = ft4dem::ft4::run_ft4(
       ft4dem::ft4::read_ft4_config(ft4test::write_text(TMP + "/save.toml", save)), a.string(), o);
   ASSERT_TRUE(fs::exists(bed));

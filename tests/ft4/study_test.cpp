@@ -110,7 +110,7 @@ TEST(Ft4Study, KilledAndResumedStudyGivesTheSameResults) {
   const std::string study3 = write_study("study_mpi");
   const fs::path mpi = fs::path(TMP) / "study_mpi" / "out";
   ASSERT_EQ(run_shell("mpirun --allow-run-as-root --oversubscribe -np 2 " + bin + " study " + study3 +
-                      " --out " + mpi.string() + " --threads 2 --quiet > " + mpi.string() + ".log 2>&1"),
+                      " --out " + mpi.string() + " --threads 1 --quiet > " + mpi.string() + ".log 2>&1"),
             0)
       << slurp(mpi.string() + ".log");
   EXPECT_EQ(results(mpi), expected);

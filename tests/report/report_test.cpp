@@ -136,13 +136,13 @@ std::string tiny_base() {
   return t;
 }
 
-/// A 2^2 + 1 centre study on mu_s and mu_r of the tiny bed, run for real once per test binary.
+/// A 2^2 + 1 centre study on mu_s and mu_r of the tiny bed, run for real once per build of ft4dem.
 /// CTest runs the tests that use it in parallel processes: each process runs the study in a
 /// folder of its own, the first to finish renames it into place and later ones reuse it.
 const fs::path& tiny_study() {
   static fs::path out;
   if (!out.empty()) return out;
-  const fs::path shared = fs::path(ft4test::tmp_dir()) / "tiny-study";
+  const fs::path shared = ft4test::shared_dir("tiny-study", FT4DEM_EXE);
   if (fs::exists(shared / "done")) return out = shared / "out";
   const fs::path d = fresh("tiny-study." + std::to_string(::getpid()));
   write(d / "base.toml", tiny_base());
