@@ -490,6 +490,18 @@ void Simulation::compute_forces(bool kick) {
 
 template <class Law>
 void Simulation::wall_contacts(int i, WallLoad* loads, double& worst) {
+  // Most particles of a bed are near no wall and hold no wall contact: leave before the
+  // per-contact buffers below are set up (they were a quarter of this function's time).
+  const std::uint32_t near = wall_near_[i];
+  bool any = wall_slot_count_[i] > 0;
+  for (std::size_t k = 0; k < walls_.size() && !any; ++k) {
+    const Wall& w = walls_[k];
+    if (w.type == WallType::mesh)
+      any = mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
+    else
+      any = k >= 32 || (near >> k & 1u);
+  }
+  if (!any) return;
   struct Found {
     int wall;
     Vec3 point_body, point, normal;
@@ -506,7 +518,6 @@ void Simulation::wall_contacts(int i, WallLoad* loads, double& worst) {
                                " wall patches at once");
     found[nfound++] = {w, pb, pw, nw, ov};
   };
-  const std::uint32_t near = wall_near_[i];
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall& w = walls_[k];
     if (k < 32 && w.type != WallType::mesh && !(near >> k & 1u)) continue;
