@@ -1,9 +1,9 @@
 #pragma once
-// The scratch folder of one test process: TEST_TMP_BASE/run.<pid>; and a folder that the test
-// processes of one build share (shared_dir). CTest runs the tests of a
-// binary as separate processes in parallel (`ctest -j`), so a folder shared by two tests
-// would let one truncate a file the other is reading. Folders of processes that have ended
-// are removed when a new process first asks for its own.
+// The scratch folder of one test process, TEST_TMP_BASE/run.<pid> (tmp_dir), and a folder that
+// the test processes of one build share (shared_dir). CTest runs the tests of a binary as
+// separate processes in parallel (`ctest -j`), so a folder shared by two tests would let one
+// truncate a file the other is reading. Folders of processes that have ended are removed when
+// a new process first asks for its own.
 #include <signal.h>
 #include <unistd.h>
 

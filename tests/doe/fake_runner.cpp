@@ -64,11 +64,12 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(running, ec);
     alive = running / (folder + "." + std::to_string(::getpid()));
     std::ofstream(alive) << "alive\n";
-    int n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(running, ec)) n += e.is_regular_file(ec);
+    int alive_now = 0;
+    for (const auto& e : std::filesystem::directory_iterator(running, ec))
+      alive_now += e.is_regular_file(ec);
     const char* rank = std::getenv("FT4DEM_STUDY_RANK");
     const std::string line = folder + " " + (rank ? rank : "-") + " " + std::to_string(threads) +
-                             " " + std::to_string(n) + "\n";
+                             " " + std::to_string(alive_now) + "\n";
     const int fd = ::open(log, O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       [[maybe_unused]] auto n = ::write(fd, line.data(), line.size());
