@@ -26,12 +26,7 @@ using json = nlohmann::json;
 namespace {
 const std::string TMP = ft4test::tmp_dir();
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using ft4test::slurp;
 
 json summary_of(const fs::path& dir) { return json::parse(slurp(dir / "summary.json")); }
 

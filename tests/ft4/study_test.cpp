@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 const std::string TMP = ft4test::tmp_dir();
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using ft4test::slurp;
 
 /// Writes the base (a tiny bed with short strokes) and a 2-point study over mu_s.
 std::string write_study(const std::string& name) {

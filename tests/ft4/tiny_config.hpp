@@ -2,6 +2,7 @@
 // A tiny FT4 bed for tests: 420 spheres of 5 mm, soft (Y = 5e6 Pa) so the time step is large;
 // strokes of 1.5 s take the blade ~13 mm into the bed. A whole run takes a few seconds.
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace ft4test {
@@ -64,6 +65,14 @@ stroke_duration = )" + std::to_string(stroke) + R"(
 [output]
 vtk_interval = 0.5
 checkpoint_interval = )" + std::to_string(checkpoint_interval) + "\n";
+}
+
+/// The whole of a file, or "" when it cannot be read.
+inline std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 inline std::string write_text(const std::string& path, const std::string& text) {
