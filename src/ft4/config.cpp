@@ -23,6 +23,26 @@ std::string Ft4Config::resolve_path(const std::string& path) const {
   return (dir / p).string();
 }
 
+std::vector<Stage> stability_vfr_stages(const Ft4Config& c) {
+  std::vector<Stage> out;
+  const double h = c.helix_angle_deg;
+  const int n = c.stability_tests;
+  auto test = [&](int t, double v) {
+    const std::string k = std::to_string(t);
+    if (c.conditioning) {
+      out.push_back({"condition_" + k + "_down", -1, -h, c.tip_speed, c.stroke_duration, "", 0});
+      out.push_back({"condition_" + k + "_up", 1, -h, c.tip_speed, c.stroke_duration, "", 0});
+    }
+    const double d = v == c.tip_speed ? c.stroke_duration : c.stroke_duration * c.tip_speed / v;
+    out.push_back({"test_" + k + "_down", -1, h, v, d, t == n ? "BFE" : "", t});
+    out.push_back({"test_" + k + "_up", 1, -h, v, d, t == n || t == n - 1 ? "SE" : "", t});
+  };
+  for (int t = 1; t <= n; ++t) test(t, c.tip_speed);
+  for (std::size_t k = 0; k < c.flow_rate_tip_speeds.size(); ++k)
+    test(n + 1 + static_cast<int>(k), c.flow_rate_tip_speeds[k]);
+  return out;
+}
+
 Ft4Config read_ft4_config(const std::string& path) {
   const toml::table doc = io::parse_toml_file(path);
   return read_ft4_config(doc, path);
@@ -147,14 +167,32 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     bool conditioning = false;
     std::optional<io::ConfigTable> p = root.optional_table("protocol");
     if (p) {
+      c.protocol_method = p->get_choice("method", {"stages", "stability_vfr"}, "stages");
+      if (c.protocol_method == "stages") c.protocol_method.clear();
+      const bool method = !c.protocol_method.empty();
       tip = p->get_double("tip_speed", tip);
       p->require(tip > 0.0, "tip_speed", "must be > 0 m/s");
       helix = p->get_double("helix_angle_deg", helix);
       p->require(helix > 0.0 && helix < 90.0, "helix_angle_deg", "must be in (0, 90) deg");
       stroke = p->get_double("stroke_duration", stroke);
       p->require(stroke > 0.0, "stroke_duration", "must be > 0 s");
-      conditioning = p->get_bool("conditioning", conditioning);
+      conditioning = p->get_bool("conditioning", method);
+      c.stability_tests = static_cast<int>(p->get_int("stability_tests", 7));
+      p->require(method || !p->has("stability_tests"), "stability_tests",
+                 "applies to method = \"stability_vfr\" only");
+      p->require(c.stability_tests >= 1 && c.stability_tests <= 7, "stability_tests",
+                 "must be 1 to 7 (the instrument's 7 repeat tests; fewer for cost)");
+      if (p->has("flow_rate_tip_speeds")) {
+        p->require(method, "flow_rate_tip_speeds", "applies to method = \"stability_vfr\" only");
+        c.flow_rate_tip_speeds = p->get_doubles("flow_rate_tip_speeds");
+        for (double v : c.flow_rate_tip_speeds)
+          p->require(v > 0.0, "flow_rate_tip_speeds", "every tip speed must be > 0 m/s");
+        p->require(c.stability_tests + c.flow_rate_tip_speeds.size() <= 99, "flow_rate_tip_speeds",
+                   "at most 99 tests in all");
+      }
       for (io::ConfigTable& s : p->tables("stages")) {
+        p->require(!method, "stages", "method = \"" + c.protocol_method +
+                                          "\" generates its stages: give one or the other");
         Stage st;
         st.name = s.get_string("name");
         const std::string dir = s.get_choice("direction", {"down", "up"}, "down");
@@ -166,21 +204,27 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
         s.require(st.tip_speed > 0.0, "tip_speed", "must be > 0 m/s");
         st.duration = s.get_double("duration");
         s.require(st.duration > 0.0, "duration", "must be > 0 s");
-        st.record = s.get_string("record", "");
+        st.record = s.get_choice("record", {"", "BFE", "SE"}, "");
         s.finish();
         c.stages.push_back(st);
       }
-      p->require(c.stages.empty() || !conditioning, "conditioning",
+      p->require(c.stages.empty() || !conditioning || method, "conditioning",
                  "with [[protocol.stages]] list the conditioning strokes as stages");
       p->finish();
     }
-    if (c.stages.empty()) {
+    c.tip_speed = tip;
+    c.helix_angle_deg = helix;
+    c.stroke_duration = stroke;
+    c.conditioning = conditioning;
+    if (c.protocol_method == "stability_vfr") {
+      c.stages = stability_vfr_stages(c);
+    } else if (c.stages.empty()) {
       if (conditioning) {
-        c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, ""});
-        c.stages.push_back({"conditioning_up", 1, -helix, tip, stroke, ""});
+        c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, "", 0});
+        c.stages.push_back({"conditioning_up", 1, -helix, tip, stroke, "", 0});
       }
-      c.stages.push_back({"test_down", -1, helix, tip, stroke, "BFE"});
-      c.stages.push_back({"test_up", 1, -helix, tip, stroke, "SE"});
+      c.stages.push_back({"test_down", -1, helix, tip, stroke, "BFE", 0});
+      c.stages.push_back({"test_up", 1, -helix, tip, stroke, "SE", 0});
     }
   }
   if (auto o = root.optional_table("output")) {
@@ -295,12 +339,24 @@ std::string resolved_toml(const Ft4Config& c) {
     << "  # m\nshaft_diameter = " << num(c.blade.shaft_diameter) << "  # m\nclearance = "
     << num(c.blade_clearance) << "  # m\n\n";
   o << "[protocol]\n";
-  for (const auto& s : c.stages)
-    o << "[[protocol.stages]]\nname = " << str(s.name) << "\ndirection = "
-      << str(s.direction < 0 ? "down" : "up") << "\nhelix_angle_deg = " << num(s.helix_angle_deg)
-      << "  # > 0 anticlockwise seen from above\ntip_speed = " << num(s.tip_speed)
-      << "  # m/s\nduration = " << num(s.duration) << "  # s\nrecord = " << str(s.record)
-      << "\n";
+  if (!c.protocol_method.empty()) {
+    // The method's parameters; its stages follow from them (stability_vfr_stages).
+    o << "method = " << str(c.protocol_method) << "\ntip_speed = " << num(c.tip_speed)
+      << "  # m/s\nhelix_angle_deg = " << num(c.helix_angle_deg)
+      << "  # deg\nstroke_duration = " << num(c.stroke_duration)
+      << "  # s at tip_speed\nconditioning = " << boolean(c.conditioning)
+      << "\nstability_tests = " << c.stability_tests << "\nflow_rate_tip_speeds = [";
+    for (std::size_t k = 0; k < c.flow_rate_tip_speeds.size(); ++k)
+      o << (k ? ", " : "") << num(c.flow_rate_tip_speeds[k]);
+    o << "]  # m/s\n";
+  } else {
+    for (const auto& s : c.stages)
+      o << "[[protocol.stages]]\nname = " << str(s.name) << "\ndirection = "
+        << str(s.direction < 0 ? "down" : "up") << "\nhelix_angle_deg = "
+        << num(s.helix_angle_deg) << "  # > 0 anticlockwise seen from above\ntip_speed = "
+        << num(s.tip_speed) << "  # m/s\nduration = " << num(s.duration)
+        << "  # s\nrecord = " << str(s.record) << "\n";
+  }
   o << "\n[output]\ntrace_interval = " << num(c.trace_interval) << "  # s\nvtk_interval = "
     << num(c.vtk_interval) << "  # s\ncheckpoint_interval = " << num(c.checkpoint_interval)
     << "  # s of wall time\n";

@@ -26,6 +26,7 @@ struct Stage {
   double tip_speed = 0.1;       ///< m/s along the helix at the blade tip
   double duration = 4.5;        ///< s
   std::string record;           ///< "BFE", "SE" or "" (the summary key of this stroke's energy)
+  int test = 0;                 ///< the programme's test this stroke belongs to (1, 2, ...; 0 none)
 };
 
 struct Ft4Config {
@@ -73,6 +74,15 @@ struct Ft4Config {
   double blade_clearance = 0.001;    ///< m between the blade's lowest point and the bed top
   // [protocol]
   std::vector<Stage> stages;
+  /// "" (method = "stages": the [[protocol.stages]] listed, or the single test) or
+  /// "stability_vfr": the FT4's stability and variable flow rate method, its stages generated.
+  std::string protocol_method;
+  double tip_speed = 0.1;            ///< m/s: the default stages' and the method's reference speed
+  double helix_angle_deg = 5.0;      ///< deg
+  double stroke_duration = 4.5;      ///< s of one stroke at tip_speed
+  bool conditioning = false;         ///< a conditioning cycle before each test
+  int stability_tests = 7;           ///< stability_vfr: repeat tests at tip_speed (1..7)
+  std::vector<double> flow_rate_tip_speeds{0.1, 0.07, 0.04, 0.01};  ///< m/s, stability_vfr
   // [output]
   double trace_interval = 1e-3;      ///< s
   double vtk_interval = 0.5;         ///< s of simulated time; 0 = no VTK
@@ -93,6 +103,14 @@ struct Ft4Config {
 Ft4Config read_ft4_config(const std::string& path);
 /// Reads from an already parsed TOML table (the study runner overrides values in the tree).
 Ft4Config read_ft4_config(const toml::table& doc, const std::string& path);
+
+/// The stages of the stability and variable flow rate method (protocol.method =
+/// "stability_vfr"): before each test a conditioning cycle (down and up at -helix, tip_speed,
+/// stroke_duration) when `conditioning`; tests 1..stability_tests at tip_speed, then one test at
+/// each of flow_rate_tip_speeds; a test is a down stroke at +helix and an up stroke at -helix over
+/// the same travel (duration stroke_duration * tip_speed / v). The last stability test's down
+/// stroke records "BFE", the up strokes of the last two record "SE" (their mean is SE_J).
+std::vector<Stage> stability_vfr_stages(const Ft4Config& c);
 
 /// The configuration as TOML with every default filled in (units in comments).
 std::string resolved_toml(const Ft4Config& c);

@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "dem/state_file.hpp"
 #include "ft4/bed_prep.hpp"
+#include "ft4/energy_gradient.hpp"
 #include "ft4/state_io.hpp"
 #include "io/vtk.hpp"
 
@@ -323,6 +324,9 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
   out.wall_time = st.wall_time + wall_now();
   out.threads = sim.threads();
   out.blade_triangles = static_cast<long>(blade.size());
+  constexpr double gradient_bin = 0.001;  // m of blade height
+  io::write_file_atomic((fs::path(out_dir) / "energy_gradient.csv").string(),
+                        energy_gradient_csv(energy_gradient(trace_path, gradient_bin), gradient_bin));
   io::write_file_atomic((fs::path(out_dir) / "summary.json").string(), summary_json(c, hash, out));
   std::error_code ec;
   fs::remove(ckpt_path, ec);

@@ -131,6 +131,32 @@ Figure trace_figure(const std::string& id, const std::vector<TraceSeries>& serie
   return f;
 }
 
+Figure energy_gradient_figure(const std::string& id, const std::vector<GradientCurve>& curves) {
+  Figure f;
+  f.id = id;
+  f.title = "Energy gradient against blade height";
+  std::ostringstream s;
+  s << COMMON << "set xlabel 'Blade height above the vessel base, mm'\n"
+    << "set ylabel 'Energy gradient, mJ/mm'\n"
+    << (curves.size() <= 8 ? "set key top right font ',10' samplen 2\n" : "set key off\n");
+  s << "plot ";
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    std::ostringstream d;
+    for (std::size_t i = 0; i < curves[k].height.size(); ++i)
+      d << num(curves[k].height[i] * 1000.0) << ' ' << num(curves[k].gradient[i]) << '\n';
+    std::string file = "g";  // built in steps: GCC 12 warns (-Wrestrict) on "g" + to_string
+    file += std::to_string(k);
+    file += ".dat";
+    f.data[file] = d.str();
+    s << (k ? ", " : "") << "'" << file << "' using 1:2 with linespoints pt 7 ps 0.4 lw 1.2 lc rgb '"
+      << colour(k) << "' title " << quoted(curves[k].stage);
+  }
+  if (curves.empty()) s << "NaN title 'no energy gradient'";
+  s << "\n";
+  f.script = s.str();
+  return f;
+}
+
 Figure effect_figure(const std::string& id, const std::vector<FactorInfo>& factors, std::size_t fi,
                      const std::vector<std::string>& responses,
                      const std::vector<std::string>& units, const std::vector<EffectRun>& runs) {

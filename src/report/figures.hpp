@@ -21,6 +21,16 @@ struct TraceSeries {
 /// curve per run, the stroke change marked.
 Figure trace_figure(const std::string& id, const std::vector<TraceSeries>& series);
 
+/// One stroke's energy gradient (energy_gradient.csv): blade height (m) and gradient (J/m).
+struct GradientCurve {
+  std::string stage;
+  std::vector<double> height, gradient;
+};
+
+/// The energy gradient of each stroke against blade height, as the FT4 shows it (mJ/mm
+/// against mm), one curve per stroke.
+Figure energy_gradient_figure(const std::string& id, const std::vector<GradientCurve>& curves);
+
 /// A factor of a design: its name, unit and the natural values at coded -1, 0, +1.
 struct FactorInfo {
   std::string name;

@@ -164,6 +164,32 @@ std::string summary_table_html(const nlohmann::json& s) {
                          fmt_g(x.value("work_check_J", NAN)), fmt_g(x.value("distance_m", NAN))});
     html += table_html(st);
   }
+  if (s.contains("programme") && s["programme"].is_object()) {
+    const auto& p = s["programme"];
+    analysis::SummaryTable it;
+    it.title = "Stability and variable flow rate method (summary.json programme)";
+    it.header = {"index", "value", "unit", "definition"};
+    const nlohmann::json defs = p.value("definitions", nlohmann::json::object());
+    const nlohmann::json why = p.value("not_formed", nlohmann::json::object());
+    for (const auto& [k, unit] : std::vector<std::pair<std::string, std::string>>{
+             {"BFE_J", "J"}, {"SI", "1"}, {"FRI", "1"}, {"SE_J", "J"}, {"SE_mJ_per_g", "mJ/g"},
+             {"CBD_kg_per_m3", "kg/m3"}}) {
+      const std::string name = k.substr(0, k.find('_'));
+      const std::string value = p.contains(k) && p[k].is_number()
+                                    ? fmt_g(p[k].get<double>())
+                                    : "not formed: " + why.value(name, std::string("?"));
+      it.rows.push_back({k, value, unit, defs.value(k, "")});
+    }
+    html += table_html(it);
+    analysis::SummaryTable tt;
+    tt.title = "Tests";
+    tt.header = {"test", "series", "tip speed (m/s)", "down energy (J)", "up energy (J)"};
+    for (const auto& x : p.value("tests", nlohmann::json::array()))
+      tt.rows.push_back({x.value("test", nlohmann::json()).dump(), x.value("series", ""),
+                         fmt_g(x.value("tip_speed_m_per_s", NAN)), fmt_g(x.value("down_J", NAN)),
+                         fmt_g(x.value("up_J", NAN))});
+    html += table_html(tt);
+  }
   return html;
 }
 
@@ -224,6 +250,35 @@ ReportOutcome run_report(const std::string& dir, const std::string& out_dir, Gnu
     page.raw(sink.html(f));
   } else {
     page.paragraph("No trace.csv in this folder.");
+  }
+  page.section("gradient", "Energy gradient");
+  {
+    // energy_gradient.csv: stage,blade_height,energy_gradient (m, J/m = mJ/mm).
+    std::vector<GradientCurve> curves;
+    std::istringstream in(read_text(fs::path(dir) / "energy_gradient.csv"));
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#' || line.rfind("stage,", 0) == 0) continue;
+      const auto a = line.find(','), b = line.rfind(',');
+      if (a == std::string::npos || b == a) continue;
+      try {
+        const double h = std::stod(line.substr(a + 1, b - a - 1)), g = std::stod(line.substr(b + 1));
+        const std::string stage = line.substr(0, a);
+        if (curves.empty() || curves.back().stage != stage) curves.push_back({stage, {}, {}});
+        curves.back().height.push_back(h);
+        curves.back().gradient.push_back(g);
+      } catch (const std::exception&) {
+        problems.push_back("energy_gradient.csv: unreadable row \"" + line + "\"");
+      }
+    }
+    if (!curves.empty()) {
+      Figure f = energy_gradient_figure("gradient", curves);
+      f.caption = "The energy per unit of blade travel (Eq. 13 energy gained in each 1 mm of blade height over "
+                  "the travel in it; energy_gradient.csv) against the height of the blade's lowest point, one "
+                  "curve per stroke, as the FT4 reports it.";
+      page.raw(sink.html(f));
+    } else {
+      page.paragraph("No energy_gradient.csv in this folder (runs before it was written have none).");
+    }
   }
   page.section("bed", "The bed");
   if (const auto pv = last_vtk(dir, "particles")) {

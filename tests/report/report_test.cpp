@@ -223,7 +223,7 @@ TEST(ReportStudy, TinyRealStudyHasEveryPartAndRendersInChromium) {
   expect_browser_ok(r.path, "report_tiny_study", 9);
 }
 
-TEST(ReportRun, SingleRunHasSummaryTracesAndBed) {
+TEST(ReportRun, SingleRunHasSummaryTracesEnergyGradientAndBed) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   const fs::path run = tiny_study() / "points" / "001";
   ReportOptions o;
@@ -231,11 +231,12 @@ TEST(ReportRun, SingleRunHasSummaryTracesAndBed) {
   const ReportOutcome r = make_report(run.string(), o);
   EXPECT_EQ(r.kind, FolderKind::run);
   EXPECT_EQ(r.completeness, Completeness::complete);
-  EXPECT_EQ(r.figures, 2);  // traces, bed
+  EXPECT_EQ(r.figures, 3);  // traces, energy gradient, bed
   const std::string html = read(r.path);
   EXPECT_NE(html.find("BFE_J"), std::string::npos);
+  EXPECT_NE(html.find("Energy gradient"), std::string::npos);
   EXPECT_NE(html.find("The bed"), std::string::npos);
-  expect_browser_ok(r.path, "report_tiny_run", 2);
+  expect_browser_ok(r.path, "report_tiny_run", 3);
 }
 
 TEST(ReportBadInput, NotAFolderOfAnyKindIsAClearError) {
