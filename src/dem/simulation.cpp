@@ -109,6 +109,22 @@ int Simulation::add_wall(Wall wall) {
       reach = std::max(reach, norm(v - wall.motion.axis * dot(v, wall.motion.axis)));
     wall.mesh_reach = reach;
   }
+  if (wall.control.active) {
+    const LoadControl& c = wall.control;
+    const std::string what = "wall \"" + wall.name + "\": load control: ";
+    if (std::fabs(norm(c.direction) - 1.0) > 1e-9)
+      throw InputError(what + "direction must be a unit vector");
+    if (!(c.target_force > 0.0) || !std::isfinite(c.target_force))
+      throw InputError(what + "target force must be > 0 N and finite");
+    if (!(c.max_speed > 0.0) || !std::isfinite(c.max_speed))
+      throw InputError(what + "max speed must be > 0 m/s and finite");
+    if (!(c.band > 0.0 && c.band <= 1.0)) throw InputError(what + "band must be in (0, 1]");
+    if (!(c.integral_time >= 0.0) || !std::isfinite(c.integral_time))
+      throw InputError(what + "integral time must be >= 0 s (0 = none) and finite");
+    for (const MotionSegment& m : wall.motion.segments)
+      if (!(m.velocity == Vec3{}))
+        throw InputError(what + "a load-controlled wall's prescribed motion may only rotate it");
+  }
   wall.set_pose(time_);
   walls_.push_back(std::move(wall));
   wall_loads_.emplace_back();
@@ -235,6 +251,7 @@ void Simulation::initialize() {
   const std::vector<WallSlot> wall_slots = wall_slots_;
   const std::vector<int> wall_slot_count = wall_slot_count_;
   (this->*force_fn_)(false);
+  control_walls();
   pair_history_ = pair_history;
   wall_slots_ = wall_slots;
   wall_slot_count_ = wall_slot_count;
@@ -250,7 +267,7 @@ bool Simulation::needs_rebuild() const {
   if (max_d > half) return true;
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall& w = walls_[k];
-    if (w.type != WallType::mesh || !w.motion.moves()) continue;
+    if (w.type != WallType::mesh || !w.moves()) continue;
     const double wall_d = norm(w.origin - wall_origin_at_build_[k]) +
                           std::fabs(w.angle - wall_angle_at_build_[k]) * w.mesh_reach;
     if (max_d + wall_d > skin_) return true;
@@ -308,7 +325,7 @@ void Simulation::rebuild() {
     for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
       const Wall& w = walls_[k];
       if (w.type == WallType::mesh) continue;
-      bool near = w.motion.moves();
+      bool near = w.moves();
       if (!near) {
         const Vec3 xb = w.to_body(p_.x[i]);
         switch (w.type) {
@@ -387,9 +404,19 @@ void Simulation::step() {
   integrate_first_half();
   time_ += dt_;
   ++steps_;
+  for (Wall& w : walls_)
+    if (w.control.active) w.control.offset += w.control.direction * (w.control.speed * dt_);
   update_walls(time_);
   if (needs_rebuild()) rebuild();
   (this->*force_fn_)(true);
+  control_walls();
+}
+
+void Simulation::control_walls() {
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    LoadControl& c = walls_[k].control;
+    if (c.active) c.update(-dot(wall_loads_[k].force, c.direction), dt_);
+  }
 }
 
 void Simulation::integrate_first_half() {
@@ -737,6 +764,16 @@ void Simulation::save_state(std::ostream& os) const {
   put_vec(os, x_at_build_);
   put_vec(os, wall_origin_at_build_);
   put_vec(os, wall_angle_at_build_);
+  std::vector<Vec3> offsets;
+  std::vector<double> speeds, integrals;
+  for (const Wall& w : walls_) {
+    offsets.push_back(w.control.offset);
+    speeds.push_back(w.control.speed);
+    integrals.push_back(w.control.integral);
+  }
+  put_vec(os, offsets);
+  put_vec(os, speeds);
+  put_vec(os, integrals);
 }
 
 void Simulation::load_state(std::istream& is) {
@@ -758,6 +795,11 @@ void Simulation::load_state(std::istream& is) {
   get_vec(is, x_build, "the positions at the last neighbour build");
   get_vec(is, wo, "the wall origins at the last neighbour build");
   get_vec(is, wa, "the wall angles at the last neighbour build");
+  std::vector<Vec3> offsets;
+  std::vector<double> speeds, integrals;
+  get_vec(is, offsets, "the load-controlled walls' offsets");
+  get_vec(is, speeds, "the load-controlled walls' speeds");
+  get_vec(is, integrals, "the load-controlled walls' integral terms");
   // Every array must agree with the particle count and every index point into its table, so
   // that a file that passed its checksum but not ours (a fuzzer's) cannot index out of range.
   const std::size_t n = p_.x.size();
@@ -775,6 +817,17 @@ void Simulation::load_state(std::istream& is) {
   check_size(wall_slot_count_.size(), n, "the wall contact counts");
   check_size(x_build.size(), n, "the positions at the last neighbour build");
   check_size(wa.size(), wo.size(), "the wall angles at the last neighbour build");
+  check_size(offsets.size(), walls_.size(), "the load-controlled walls' offsets");
+  check_size(speeds.size(), walls_.size(), "the load-controlled walls' speeds");
+  check_size(integrals.size(), walls_.size(), "the load-controlled walls' integral terms");
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    if (!std::isfinite(offsets[k].x + offsets[k].y + offsets[k].z) || !std::isfinite(speeds[k]) ||
+        !std::isfinite(integrals[k]))
+      throw InputError("wall " + std::to_string(k) + " has a load-control state that is not finite");
+    walls_[k].control.offset = offsets[k];
+    walls_[k].control.speed = speeds[k];
+    walls_[k].control.integral = integrals[k];
+  }
   if (wo.size() > walls_.size())
     throw InputError("the state holds " + std::to_string(wo.size()) +
                      " walls; this configuration has " + std::to_string(walls_.size()));

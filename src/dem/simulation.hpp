@@ -126,6 +126,8 @@ class Simulation {
   void choose_law();
   void choose_threads();
   void update_walls(double t);
+  /// Load-controlled walls: their speed for the next step from the loads just computed.
+  void control_walls();
   bool needs_rebuild() const;
   void rebuild();
   /// Forces at the current state; with `kick`, also the second half kick of the step.

@@ -19,8 +19,9 @@ namespace ft4dem::dem {
 /// ContactHistory of 6 doubles, 8 wall-contact slots per particle. Version 3: a run checkpoint
 /// also holds each stroke's torque energy. Version 4: a run checkpoint holds the run's shared
 /// state, then each step's own (src/ft4/step.hpp). Version 5: the header ends with the payload's
-/// size in bytes and a CRC-32 over the header and the payload.
-inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 5;
+/// size in bytes and a CRC-32 over the header and the payload. Version 6: the simulation's state
+/// ends with each wall's load-control offset, speed and integral term (wall.hpp, LoadControl).
+inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 6;
 
 enum class StateKind : std::uint32_t { checkpoint = 1, bed = 2 };
 

@@ -52,6 +52,39 @@ struct Motion {
   }
 };
 
+/// Load control (a servo): instead of following prescribed segments, the wall translates along
+/// `direction` at a speed set after every force evaluation from the load on it. With
+///   F = -(load . direction)   (the particles' push against the way it moves),
+///   e = target_force - F,
+///   I += e dt / integral_time while |e| < band * target_force, |I| <= band * target_force,
+///   v = max_speed * clamp((e + I) / (band * target_force), -1, 1),
+/// it approaches at max_speed, slows linearly once within band * target_force, backs off when
+/// pressed harder than the target, and the integral term removes the lag a creeping bed would
+/// leave (a proportional law alone holds a bed that creeps at v_c short of its target by
+/// v_c band / max_speed). integral_time = 0: proportional only. A stress target is
+/// target_force = stress * area. Rotation still follows the prescribed motion (its segments'
+/// angular velocity, e.g. a shear head); the segments' linear velocity must be zero. Works for
+/// any wall type.
+struct LoadControl {
+  bool active = false;
+  Vec3 direction{0.0, 0.0, -1.0};  ///< unit: the way the wall moves to press harder
+  double target_force = 0.0;       ///< N, > 0
+  double max_speed = 0.0;          ///< m/s, > 0
+  double band = 0.5;               ///< of target_force, in (0, 1]
+  double integral_time = 0.0;      ///< s, >= 0 (0 = no integral term)
+  // State (checkpointed with the simulation).
+  Vec3 offset{};                   ///< m: the controller's translation so far
+  double speed = 0.0;              ///< m/s along direction, from the last force evaluation
+  double integral = 0.0;           ///< N: the integral term I
+  /// Sets the speed for the next step from the force F (N) pushing back against `direction`.
+  void update(double force, double dt) {
+    const double e = target_force - force, b = band * target_force;
+    if (integral_time > 0.0 && std::fabs(e) < b)
+      integral = std::max(-b, std::min(b, integral + e * dt / integral_time));
+    speed = max_speed * std::max(-1.0, std::min(1.0, (e + integral) / b));
+  }
+};
+
 struct Wall {
   std::string name;
   WallType type = WallType::plane;
@@ -65,6 +98,10 @@ struct Wall {
   MeshGrid grid;
   double mesh_reach = 0.0;        ///< largest distance of a mesh vertex from the axis, m
   Motion motion;
+  LoadControl control;
+
+  /// Whether the wall can move (prescribed segments or load control).
+  bool moves() const { return motion.moves() || control.active; }
 
   // Current pose (updated each step by the simulation).
   Vec3 origin{};
@@ -76,6 +113,10 @@ struct Wall {
   void set_pose(double t) {
     motion.pose(t, origin, angle);
     motion.rates(t, velocity, angular_velocity);
+    if (control.active) {
+      origin += control.offset;
+      velocity += control.direction * control.speed;
+    }
     cos_angle = std::cos(angle);
     sin_angle = std::sin(angle);
   }
