@@ -12,6 +12,7 @@
 #include "core/rng.hpp"
 #include "dem/state_file.hpp"
 #include "ft4/bed.hpp"
+#include "ft4/blade_traverse.hpp"
 #include "ft4/state_io.hpp"
 #include "io/vtk.hpp"
 
@@ -227,12 +228,17 @@ bool SettleStep::advance(RunContext& ctx) {
     }
   }
   if (!done) return false;
-  // Split at the bed height, as the FT4's split vessel does.
-  split_bed(c, sim);
-  ctx.state.bed = measure_bed(c, sim);
-  if (sim.particles().size() == 0)
-    throw InputError(c.file + ": bed: no particles left below the split height");
-  save_bed(c, sim, ctx.state.bed);
+  if (split_) {
+    // Split at the bed height, as the FT4's split vessel does.
+    split_bed(c, sim);
+    ctx.state.bed = measure_bed(c, sim);
+    if (sim.particles().size() == 0)
+      throw InputError(c.file + ": bed: no particles left below the split height");
+    save_bed(c, sim, ctx.state.bed);
+  } else {
+    ctx.state.bed = measure_bed(c, sim);
+    ctx.state.bed.height = ctx.state.bed.top;  // split later (SplitStep)
+  }
   ctx.state.step_begin = sim.time();
   return true;
 }
@@ -262,6 +268,34 @@ StepRecord SettleStep::result() const {
   r.name = name();
   r.kind = "settle";
   r.converged = settled_;
+  return r;
+}
+
+// --- SplitStep
+
+void SplitStep::start(RunContext& ctx) {
+  Simulation& sim = ctx.sim;
+  split_bed(config_, sim);
+  ctx.state.bed = measure_bed(config_, sim);
+  if (sim.particles().size() == 0)
+    throw InputError(config_.file + ": bed: no particles left below the split height");
+  save_bed(config_, sim, ctx.state.bed);
+  sim.prepare();
+}
+
+void SplitStep::restore(RunContext& ctx) {
+  if (blade_) blade_->add_blade(config_, ctx.sim, ctx.state);
+}
+
+bool SplitStep::advance(RunContext& ctx) {
+  ctx.state.step_begin = ctx.sim.time();
+  return true;
+}
+
+StepRecord SplitStep::result() const {
+  StepRecord r;
+  r.name = name();
+  r.kind = "split";
   return r;
 }
 

@@ -2,6 +2,7 @@
 /// Bed preparation: the vessel, the fill, the settling (a Step of the run), the split, and
 /// beds loaded from or saved to files. Tables of particles from and for other codes are in
 /// bed.hpp; this file turns any of them into the bed that a programme tests.
+#include <memory>
 #include <string>
 
 #include "dem/simulation.hpp"
@@ -66,14 +67,40 @@ class SettleStep final : public Step {
   void load(std::istream& is) override;
   StepRecord result() const override;
 
-  explicit SettleStep(const Ft4Config& c) : config_(c) {}
+  /// `split`: split (and save) the bed when it has settled; false when a later SplitStep does.
+  explicit SettleStep(const Ft4Config& c, bool split = true) : config_(c), split_(split) {}
 
  private:
   const Ft4Config& config_;
+  bool split_;
   double settle_start_ = 0.0;  ///< s
   bool settled_ = true;
   double threshold_ = -1.0;    ///< J; < 0 until computed from the bed's mass
   double last_ke_ = 0.0;       ///< J, for the progress bar
+};
+
+/// The split as a step of its own, after the conditioning (the compressibility test on a
+/// prepared bed, as the instrument does it): split_bed, the bed's measurement into
+/// RunState::bed, bed.save. It takes no simulated time.
+struct BladeGroup;
+class SplitStep final : public Step {
+ public:
+  /// `blade`: the walls before it (re-added on resume); may be null.
+  SplitStep(const Ft4Config& c, std::shared_ptr<const BladeGroup> blade)
+      : config_(c), blade_(std::move(blade)) {}
+  std::string name() const override { return "split"; }
+  double planned_time() const override { return 0.0; }
+  void start(RunContext& ctx) override;
+  void restore(RunContext& ctx) override;
+  bool advance(RunContext& ctx) override;
+  double fraction(const RunContext&) const override { return 1.0; }
+  void save(std::ostream&) const override {}
+  void load(std::istream&) override {}
+  StepRecord result() const override;
+
+ private:
+  const Ft4Config& config_;
+  std::shared_ptr<const BladeGroup> blade_;
 };
 
 }  // namespace ft4dem::ft4

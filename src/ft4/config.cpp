@@ -167,9 +167,11 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     bool conditioning = false;
     std::optional<io::ConfigTable> p = root.optional_table("protocol");
     if (p) {
-      c.protocol_method = p->get_choice("method", {"stages", "stability_vfr"}, "stages");
+      c.protocol_method =
+          p->get_choice("method", {"stages", "stability_vfr", "compressibility"}, "stages");
       if (c.protocol_method == "stages") c.protocol_method.clear();
       const bool method = !c.protocol_method.empty();
+      const bool vfr = c.protocol_method == "stability_vfr";
       tip = p->get_double("tip_speed", tip);
       p->require(tip > 0.0, "tip_speed", "must be > 0 m/s");
       helix = p->get_double("helix_angle_deg", helix);
@@ -178,12 +180,12 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
       p->require(stroke > 0.0, "stroke_duration", "must be > 0 s");
       conditioning = p->get_bool("conditioning", method);
       c.stability_tests = static_cast<int>(p->get_int("stability_tests", 7));
-      p->require(method || !p->has("stability_tests"), "stability_tests",
+      p->require(vfr || !p->has("stability_tests"), "stability_tests",
                  "applies to method = \"stability_vfr\" only");
       p->require(c.stability_tests >= 1 && c.stability_tests <= 7, "stability_tests",
                  "must be 1 to 7 (the instrument's 7 repeat tests; fewer for cost)");
       if (p->has("flow_rate_tip_speeds")) {
-        p->require(method, "flow_rate_tip_speeds", "applies to method = \"stability_vfr\" only");
+        p->require(vfr, "flow_rate_tip_speeds", "applies to method = \"stability_vfr\" only");
         c.flow_rate_tip_speeds = p->get_doubles("flow_rate_tip_speeds");
         for (double v : c.flow_rate_tip_speeds)
           p->require(v > 0.0, "flow_rate_tip_speeds", "every tip speed must be > 0 m/s");
@@ -218,6 +220,11 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     c.conditioning = conditioning;
     if (c.protocol_method == "stability_vfr") {
       c.stages = stability_vfr_stages(c);
+    } else if (c.protocol_method == "compressibility") {
+      if (conditioning) {
+        c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, "", 0});
+        c.stages.push_back({"conditioning_up", 1, -helix, tip, stroke, "", 0});
+      }
     } else if (c.stages.empty()) {
       if (conditioning) {
         c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, "", 0});
@@ -226,6 +233,45 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
       c.stages.push_back({"test_down", -1, helix, tip, stroke, "BFE", 0});
       c.stages.push_back({"test_up", 1, -helix, tip, stroke, "SE", 0});
     }
+  }
+  root.require(c.protocol_method == "compressibility" || !root.has("compressibility"),
+               "compressibility", "applies to [protocol] method = \"compressibility\" only");
+  if (auto t = root.optional_table("compressibility")) {
+    CompressionParams& q = c.compression;
+    if (t->has("stresses")) q.stresses = t->get_doubles("stresses");
+    t->require(!q.stresses.empty(), "stresses", "must list at least one normal stress (Pa)");
+    for (std::size_t k = 0; k < q.stresses.size(); ++k)
+      t->require(q.stresses[k] > 0.0 && std::isfinite(q.stresses[k]) &&
+                     (k == 0 || q.stresses[k] > q.stresses[k - 1]),
+                 "stresses", "must be > 0 Pa and increasing");
+    q.piston_stl = t->get_string("piston_stl", "");
+    q.piston_stl_scale = t->get_double("piston_stl_scale", 1.0);
+    t->require(q.piston_stl_scale > 0.0, "piston_stl_scale", "must be > 0 (0.001 for an STL in mm)");
+    q.piston_gap = t->get_double("piston_gap", q.piston_gap);
+    t->require(q.piston_gap >= 0.0 && q.piston_gap < 0.25 * c.vessel_diameter, "piston_gap",
+               "must be >= 0 m and below a quarter of the vessel diameter");
+    q.piston_material = t->get_string("piston_material", "");
+    q.clearance = t->get_double("clearance", q.clearance);
+    t->require(q.clearance >= 0.0, "clearance", "must be >= 0 m");
+    q.max_speed = t->get_double("max_speed", q.max_speed);
+    t->require(q.max_speed > 0.0 && std::isfinite(q.max_speed), "max_speed", "must be > 0 m/s");
+    q.band = t->get_double("band", q.band);
+    t->require(q.band > 0.0 && q.band <= 1.0, "band", "must be in (0, 1] (of the set force)");
+    q.integral_time = t->get_double("integral_time", q.integral_time);
+    t->require(q.integral_time >= 0.0 && std::isfinite(q.integral_time), "integral_time",
+               "must be >= 0 s (0 = no integral term)");
+    q.hold_time_min = t->get_double("hold_time_min", q.hold_time_min);
+    q.hold_time_max = t->get_double("hold_time_max", q.hold_time_max);
+    q.window = t->get_double("window", q.window);
+    t->require(q.window > 0.0, "window", "must be > 0 s");
+    t->require(q.hold_time_min >= q.window && q.hold_time_max >= q.hold_time_min, "hold_time_max",
+               "must be >= hold_time_min >= window > 0 s");
+    q.creep_rate = t->get_double("creep_rate", q.creep_rate);
+    t->require(q.creep_rate > 0.0, "creep_rate", "must be > 0 1/s");
+    q.stress_tolerance = t->get_double("stress_tolerance", q.stress_tolerance);
+    t->require(q.stress_tolerance > 0.0 && q.stress_tolerance < 1.0, "stress_tolerance",
+               "must be in (0, 1) (of the set point)");
+    t->finish();
   }
   if (auto o = root.optional_table("output")) {
     c.trace_interval = o->get_double("trace_interval", c.trace_interval);
@@ -249,7 +295,12 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
       if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) return true;
     return false;
   };
-  for (const std::string& other : {c.bed_material, c.vessel_material, c.blade_material})
+  if (!c.compression.piston_material.empty() &&
+      c.material_index(c.compression.piston_material) < 0)
+    throw InputError(path + ": compressibility.piston_material: \"" +
+                     c.compression.piston_material + "\" is not a [materials] entry");
+  for (const std::string& other : {c.bed_material, c.vessel_material, c.blade_material,
+                                   c.piston_material()})
     if (!has_pair(c.bed_material, other))
       throw InputError(path + ": interactions: no [[interactions]] entry for materials \"" +
                        c.bed_material + "\" and \"" + other + "\"");
@@ -344,11 +395,29 @@ std::string resolved_toml(const Ft4Config& c) {
     o << "method = " << str(c.protocol_method) << "\ntip_speed = " << num(c.tip_speed)
       << "  # m/s\nhelix_angle_deg = " << num(c.helix_angle_deg)
       << "  # deg\nstroke_duration = " << num(c.stroke_duration)
-      << "  # s at tip_speed\nconditioning = " << boolean(c.conditioning)
-      << "\nstability_tests = " << c.stability_tests << "\nflow_rate_tip_speeds = [";
-    for (std::size_t k = 0; k < c.flow_rate_tip_speeds.size(); ++k)
-      o << (k ? ", " : "") << num(c.flow_rate_tip_speeds[k]);
-    o << "]  # m/s\n";
+      << "  # s at tip_speed\nconditioning = " << boolean(c.conditioning) << "\n";
+    if (c.protocol_method == "stability_vfr") {
+      o << "stability_tests = " << c.stability_tests << "\nflow_rate_tip_speeds = [";
+      for (std::size_t k = 0; k < c.flow_rate_tip_speeds.size(); ++k)
+        o << (k ? ", " : "") << num(c.flow_rate_tip_speeds[k]);
+      o << "]  # m/s\n";
+    }
+    if (c.protocol_method == "compressibility") {
+      const CompressionParams& q = c.compression;
+      o << "\n[compressibility]\nstresses = [";
+      for (std::size_t k = 0; k < q.stresses.size(); ++k) o << (k ? ", " : "") << num(q.stresses[k]);
+      o << "]  # Pa\n";
+      if (!q.piston_stl.empty())
+        o << "piston_stl = " << str(q.piston_stl) << "\npiston_stl_scale = " << num(q.piston_stl_scale) << "\n";
+      o << "piston_gap = " << num(q.piston_gap) << "  # m\n";
+      if (!q.piston_material.empty()) o << "piston_material = " << str(q.piston_material) << "\n";
+      o << "clearance = " << num(q.clearance) << "  # m\nmax_speed = " << num(q.max_speed)
+        << "  # m/s\nband = " << num(q.band) << "  # of the set force\nintegral_time = "
+        << num(q.integral_time) << "  # s\nhold_time_min = "
+        << num(q.hold_time_min) << "  # s\nhold_time_max = " << num(q.hold_time_max)
+        << "  # s\nwindow = " << num(q.window) << "  # s\ncreep_rate = "
+        << num(q.creep_rate) << "  # 1/s\nstress_tolerance = " << num(q.stress_tolerance) << "\n";
+    }
   } else {
     for (const auto& s : c.stages)
       o << "[[protocol.stages]]\nname = " << str(s.name) << "\ndirection = "

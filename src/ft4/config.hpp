@@ -29,6 +29,28 @@ struct Stage {
   int test = 0;                 ///< the programme's test this stroke belongs to (1, 2, ...; 0 none)
 };
 
+/// The compressibility test (protocol.method = "compressibility", the [compressibility] table):
+/// after conditioning and the split, a vented piston replaces the blade and is driven under
+/// stress control (dem::LoadControl) to each normal stress in turn, holding each until the bed
+/// stops creeping; the bed height at each gives the compressibility (docs/ft4.md).
+struct CompressionParams {
+  std::vector<double> stresses{500.0, 1000.0, 2000.0, 4000.0, 6000.0,
+                               8000.0, 10000.0, 12000.0, 15000.0};  ///< Pa, increasing
+  std::string piston_stl;            ///< "" = a flat disc (the vented piston's face)
+  double piston_stl_scale = 1.0;
+  double piston_gap = 0.0005;        ///< m: disc radius = vessel radius - gap
+  std::string piston_material;       ///< "" = the blade's material
+  double clearance = 0.001;          ///< m above the bed's top sphere at the start
+  double max_speed = 0.005;          ///< m/s: the controller's approach speed
+  double band = 0.1;                 ///< of the set force: the speed falls linearly within it
+  double integral_time = 0.0;        ///< s: the controller's integral term (0 = none)
+  double hold_time_min = 0.1;        ///< s at each set point before the criterion is checked
+  double hold_time_max = 2.0;        ///< s: a set point not held by then is reported unconverged
+  double window = 0.05;              ///< s over which the criterion averages
+  double creep_rate = 1e-3;          ///< 1/s: the bed's strain rate over the window below this
+  double stress_tolerance = 0.02;    ///< the window's mean stress within this of the set point
+};
+
 struct Ft4Config {
   std::string file;  ///< where it was read from (for messages and relative paths)
   // [simulation]
@@ -74,8 +96,9 @@ struct Ft4Config {
   double blade_clearance = 0.001;    ///< m between the blade's lowest point and the bed top
   // [protocol]
   std::vector<Stage> stages;
-  /// "" (method = "stages": the [[protocol.stages]] listed, or the single test) or
-  /// "stability_vfr": the FT4's stability and variable flow rate method, its stages generated.
+  /// "" (method = "stages": the [[protocol.stages]] listed, or the single test),
+  /// "stability_vfr": the FT4's stability and variable flow rate method, its stages generated, or
+  /// "compressibility": a conditioning cycle, the split and the piston's set points.
   std::string protocol_method;
   double tip_speed = 0.1;            ///< m/s: the default stages' and the method's reference speed
   double helix_angle_deg = 5.0;      ///< deg
@@ -83,6 +106,12 @@ struct Ft4Config {
   bool conditioning = false;         ///< a conditioning cycle before each test
   int stability_tests = 7;           ///< stability_vfr: repeat tests at tip_speed (1..7)
   std::vector<double> flow_rate_tip_speeds{0.1, 0.07, 0.04, 0.01};  ///< m/s, stability_vfr
+  CompressionParams compression;     ///< method = "compressibility"
+  /// method = "compressibility" on a prepared bed with conditioning: the settled bed is split
+  /// after the conditioning cycle (as the instrument does), not right after the settling.
+  bool split_after_conditioning() const {
+    return protocol_method == "compressibility" && conditioning && bed_load.empty() && splits();
+  }
   // [output]
   double trace_interval = 1e-3;      ///< s
   double vtk_interval = 0.5;         ///< s of simulated time; 0 = no VTK
@@ -97,6 +126,9 @@ struct Ft4Config {
   /// A path of the configuration, resolved against base_dir (absolute paths unchanged).
   std::string resolve_path(const std::string& path) const;
   double blade_radius() const { return 0.5 * blade.diameter; }
+  const std::string& piston_material() const {
+    return compression.piston_material.empty() ? blade_material : compression.piston_material;
+  }
 };
 
 /// Reads and checks a run configuration.

@@ -40,7 +40,9 @@ std::vector<Row> read_rows(const std::string& path) {
     }
     try {
       if (k != 6) throw std::invalid_argument("columns");
-      rows.push_back({cell[1], std::stod(cell[2]), std::stod(cell[5])});
+      // The piston's phases (compressibility) are no traverse: their gradient is meaningless.
+      if (cell[1].rfind("piston_", 0) != 0)
+        rows.push_back({cell[1], std::stod(cell[2]), std::stod(cell[5])});
     } catch (const std::exception&) {
       throw InputError(path + ":" + std::to_string(n) + ": expected 6 columns t,phase,blade_height,"
                        "F,T,E with numbers in blade_height and E");

@@ -18,6 +18,7 @@
 #include "dem/state_file.hpp"
 #include "ft4/bed_prep.hpp"
 #include "ft4/energy_gradient.hpp"
+#include "ft4/piston.hpp"
 #include "ft4/state_io.hpp"
 #include "io/vtk.hpp"
 
@@ -124,7 +125,8 @@ std::string duration_text(double s) {
 std::vector<std::unique_ptr<Step>> make_steps(const Ft4Config& c, const dem::TriangleMesh& blade,
                                               int& first_test) {
   Steps steps;
-  if (c.bed_load.empty()) steps.push_back(std::make_unique<SettleStep>(c));
+  const bool split_later = c.split_after_conditioning();
+  if (c.bed_load.empty()) steps.push_back(std::make_unique<SettleStep>(c, !split_later));
   first_test = static_cast<int>(steps.size());
   auto group = std::make_shared<BladeGroup>();
   group->mesh = blade;
@@ -132,6 +134,16 @@ std::vector<std::unique_ptr<Step>> make_steps(const Ft4Config& c, const dem::Tri
   group->stages = c.stages;
   for (std::size_t k = 0; k < c.stages.size(); ++k)
     steps.push_back(std::make_unique<BladeTraverse>(c, c.stages[k], group, k == 0));
+  if (c.protocol_method == "compressibility") {
+    std::shared_ptr<const BladeGroup> before = c.stages.empty() ? nullptr : group;
+    if (split_later) steps.push_back(std::make_unique<SplitStep>(c, before));
+    auto piston = std::make_shared<PistonGroup>();
+    piston->mesh = piston_mesh(c);
+    piston->zmin = piston->mesh.size() ? mesh_zmin(piston->mesh) : 0.0;
+    piston->blade = before;
+    for (std::size_t k = 0; k < c.compression.stresses.size(); ++k)
+      steps.push_back(std::make_unique<PistonStep>(c, static_cast<int>(k), piston));
+  }
   return steps;
 }
 
@@ -232,7 +244,14 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
                           "blade above the vessel base); F N (axial force resisting the "
                           "blade's motion); T N m (torque resisting its rotation); E J "
                           "(Eq. 13, cumulative within the stroke); F and T are averages "
-                          "over each trace interval\nt,phase,blade_height,F,T,E\n");
+                          "over each trace interval" +
+                              std::string(c.protocol_method == "compressibility"
+                                              ? "; in the piston_ phases blade_height is the "
+                                                "piston face's height (m), F the normal force "
+                                                "on it (N), T its torque (N m), E its work on "
+                                                "the bed within the phase (J)"
+                                              : "") +
+                              "\nt,phase,blade_height,F,T,E\n");
   }
   trace.open(trace_path, std::ios::app);
   if (!trace) io::throw_write_error(trace_path, errno ? errno : EIO);

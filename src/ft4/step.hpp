@@ -46,16 +46,34 @@ struct RunContext {
   std::function<void()> write_vtk;     ///< writes a VTK snapshot when one is due
 };
 
+/// What a piston step measured (piston.hpp).
+struct PistonRecord {
+  double set_stress = 0.0;        ///< Pa
+  double stress = 0.0;            ///< Pa: the mean normal stress over the last window
+  double peak_stress = 0.0;       ///< Pa: the largest 1 ms mean in the step
+  double height = 0.0;            ///< m: the face's mean height over the last window
+  double reference_height = 0.0;  ///< m: h0, the bed's height before the piston (the split)
+  double hold_time = 0.0;         ///< s the step took
+  double mean_overlap = 0.0;      ///< m: mean particle-particle overlap at the end
+  long contacts = 0;              ///< particle-particle contacts at the end
+  double surface_height = 0.0;    ///< m: the face where the stress first reached 10% of the
+                                  ///< first set point (first piston step; 0 otherwise)
+  double creep_rate = 0.0;        ///< 1/s: the bed's strain rate over the last window
+};
+
 /// What a step measured, for summary.json.
 struct StepRecord {
   std::string name;
-  std::string kind;                ///< "settle", "blade_traverse"
+  std::string kind;                ///< "settle", "split", "blade_traverse", "piston"
   std::string record;              ///< the summary key of its energy: "BFE", "SE" or ""
-  double energy = 0.0;             ///< J, Eq. 13 from the sampled F and T (traverses)
+  double energy = 0.0;             ///< J, Eq. 13 from the sampled F and T (traverses); the
+                                   ///< piston's work on the bed (piston steps)
   double work_check = 0.0;         ///< J, the integral of (F v + T w) dt over every time step
   double distance = 0.0;           ///< m of blade travel
   double energy_torque = 0.0;      ///< J, the torque term T/(R tan a) of Eq. 13 in `energy`
-  bool converged = true;           ///< settle: the kinetic energy fell below the threshold in time
+  bool converged = true;           ///< settle: the kinetic energy fell below the threshold in
+                                   ///< time; piston: the set point was held by the criterion
+  PistonRecord piston;             ///< piston steps
 };
 
 class Step {

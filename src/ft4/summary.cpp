@@ -17,6 +17,7 @@ RunSummary summarize(const std::vector<StepRecord>& records) {
   int se_n = 0;
   for (const StepRecord& r : records) {
     if (r.kind == "settle") out.settled = r.converged;
+    if (r.kind == "piston") out.pistons.push_back(r);
     if (r.kind != "blade_traverse") continue;
     out.stages.push_back({r.name, r.record, r.energy, r.work_check, r.distance, r.energy_torque});
     if (r.record == "BFE") out.bfe = r.energy;
@@ -98,6 +99,67 @@ std::string summary_json(const Ft4Config& c, const std::string& hash, const RunS
     for (const Stage& s : c.stages) sim_time += s.duration;
     p["simulated_time_s"] = sim_time;
     j["programme"] = p;
+  }
+  if (c.protocol_method == "compressibility") {
+    const CompressionParams& q = c.compression;
+    json p;
+    p["method"] = c.protocol_method;
+    p["units"] = {{"reference_height_m", "m"}, {"points.set_stress_Pa", "Pa"},
+                  {"points.normal_stress_Pa", "Pa"}, {"points.peak_stress_Pa", "Pa"},
+                  {"points.overshoot_percent", "%"}, {"points.height_m", "m"},
+                  {"points.compressibility_percent", "%"},
+                  {"points.compressibility_from_surface_percent", "%"}, {"surface_height_m", "m"},
+                  {"points.hold_time_s", "s"}, {"points.creep_rate_per_s", "1/s"}, {"creep_rate_per_s", "1/s"},
+                  {"points.work_J", "J"}, {"points.mean_overlap_m", "m"},
+                  {"points.mean_overlap_per_diameter", "1"}, {"area_m2", "m2"}};
+    p["definitions"] = {
+        {"normal_stress_Pa", "the piston's axial force over the vessel's cross-section, mean "
+                             "over the last window of the hold"},
+        {"compressibility_percent", "100 (h0 - h) / h0: h0 the bed's height before the piston "
+                                    "(the split height), h the piston face's mean height over "
+                                    "the last window"},
+        {"surface_height_m", "the piston face's height where the 1 ms mean stress first reached "
+                             "10% of the first set point: the bed's surface as the piston finds "
+                             "it (with coarse spheres, spheres whose centres lie below the split "
+                             "stand up to a radius above it)"},
+        {"compressibility_from_surface_percent", "100 (hs - h) / hs, hs = surface_height_m"},
+        {"overshoot_percent", "100 (peak stress in the step / set point - 1), >= 0"},
+        {"converged", "the bed stopped creeping (its strain rate, the piston's speed over the "
+                      "window / h0, below creep_rate, and the window's mean stress within "
+                      "stress_tolerance of the set point) between hold_time_min and "
+                      "hold_time_max"},
+        {"creep_rate_per_s", "the bed's strain rate over the last window"},
+        {"mean_overlap_m", "mean overlap of the particle-particle contacts at the end of the "
+                           "hold (the part of the compression that is contact deformation "
+                           "grows with it; docs/ft4.md)"}};
+    p["area_m2"] = M_PI * rv * rv;
+    p["reference_height_m"] = out.pistons.empty() ? 0.0 : out.pistons[0].piston.reference_height;
+    const double hs = out.pistons.empty() ? 0.0 : out.pistons[0].piston.surface_height;
+    p["surface_height_m"] = hs;
+    p["window_s"] = q.window;
+    p["creep_rate_per_s"] = q.creep_rate;
+    p["stress_tolerance"] = q.stress_tolerance;
+    p["points"] = json::array();
+    bool all = true;
+    for (const StepRecord& r : out.pistons) {
+      const PistonRecord& x = r.piston;
+      const double h0 = x.reference_height;
+      all = all && r.converged;
+      p["points"].push_back(
+          {{"name", r.name}, {"set_stress_Pa", x.set_stress}, {"normal_stress_Pa", x.stress},
+           {"peak_stress_Pa", x.peak_stress},
+           {"overshoot_percent", std::max(0.0, 100.0 * (x.peak_stress / x.set_stress - 1.0))},
+           {"height_m", x.height},
+           {"compressibility_percent", h0 > 0 ? 100.0 * (h0 - x.height) / h0 : 0.0},
+           {"compressibility_from_surface_percent", hs > 0 ? 100.0 * (hs - x.height) / hs : 0.0},
+           {"hold_time_s", x.hold_time}, {"converged", r.converged},
+           {"creep_rate_per_s", x.creep_rate}, {"work_J", r.energy},
+           {"mean_overlap_m", x.mean_overlap},
+           {"mean_overlap_per_diameter", x.mean_overlap / c.diameter_max},
+           {"contacts", x.contacts}});
+    }
+    p["converged"] = all;
+    j["compressibility"] = p;
   }
   return j.dump(2) + "\n";
 }

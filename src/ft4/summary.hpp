@@ -30,6 +30,7 @@ struct RunSummary {
   int threads = 0;
   long blade_triangles = 0;
   std::vector<StageResult> stages;      ///< the blade traverses, in order
+  std::vector<StepRecord> pistons;      ///< the compressibility test's set points, in order
 };
 
 /// The summary of the steps' records: the traverses as stages, BFE and SE from the traverses

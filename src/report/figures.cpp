@@ -157,6 +157,25 @@ Figure energy_gradient_figure(const std::string& id, const std::vector<GradientC
   return f;
 }
 
+Figure compressibility_figure(const std::string& id, const CompressibilityCurve& c) {
+  Figure f;
+  f.id = id;
+  f.title = "Compressibility against normal stress";
+  std::ostringstream d;
+  for (std::size_t i = 0; i < c.stress.size(); ++i)
+    d << num(c.stress[i] / 1000.0) << ' ' << num(c.from_split[i]) << ' ' << num(c.from_surface[i])
+      << '\n';
+  f.data["cps.dat"] = d.str();
+  std::ostringstream s;
+  s << COMMON << "set xlabel 'Normal stress, kPa'\nset ylabel 'Compressibility, %'\n"
+    << "set key top left font ',10' samplen 2\n"
+    << "plot 'cps.dat' using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '" << colour(0)
+    << "' title '100 (h_{split} - h) / h_{split}', 'cps.dat' using 1:3 with linespoints pt 5 "
+    << "ps 0.6 lw 1.5 lc rgb '" << colour(1) << "' title '100 (h_{surface} - h) / h_{surface}'\n";
+  f.script = s.str();
+  return f;
+}
+
 Figure effect_figure(const std::string& id, const std::vector<FactorInfo>& factors, std::size_t fi,
                      const std::vector<std::string>& responses,
                      const std::vector<std::string>& units, const std::vector<EffectRun>& runs) {

@@ -31,6 +31,13 @@ struct GradientCurve {
 /// against mm), one curve per stroke.
 Figure energy_gradient_figure(const std::string& id, const std::vector<GradientCurve>& curves);
 
+/// The compressibility test (summary.json "compressibility"): compressibility (%) against the
+/// normal stress (Pa), from the split height and from the surface the piston found.
+struct CompressibilityCurve {
+  std::vector<double> stress, from_split, from_surface;
+};
+Figure compressibility_figure(const std::string& id, const CompressibilityCurve& curve);
+
 /// A factor of a design: its name, unit and the natural values at coded -1, 0, +1.
 struct FactorInfo {
   std::string name;

@@ -280,6 +280,39 @@ ReportOutcome run_report(const std::string& dir, const std::string& out_dir, Gnu
       page.paragraph("No energy_gradient.csv in this folder (runs before it was written have none).");
     }
   }
+  if (rf.has_summary && rf.summary.contains("compressibility") &&
+      rf.summary["compressibility"].is_object()) {
+    const auto& c = rf.summary["compressibility"];
+    page.section("compressibility", "Compressibility");
+    analysis::SummaryTable t;
+    t.title = "Compressibility test (summary.json compressibility; split height " +
+              fmt_g(c.value("reference_height_m", NAN)) + " m, surface found at " +
+              fmt_g(c.value("surface_height_m", NAN)) + " m)";
+    t.header = {"set stress (Pa)", "normal stress (Pa)", "overshoot (%)", "height (m)",
+                "compressibility (%)", "from the surface (%)", "hold (s)", "held",
+                "mean overlap / d"};
+    CompressibilityCurve curve;
+    for (const auto& x : c.value("points", nlohmann::json::array())) {
+      t.rows.push_back({fmt_g(x.value("set_stress_Pa", NAN)), fmt_g(x.value("normal_stress_Pa", NAN)),
+                        fmt_g(x.value("overshoot_percent", NAN), 3), fmt_g(x.value("height_m", NAN)),
+                        fmt_g(x.value("compressibility_percent", NAN), 4),
+                        fmt_g(x.value("compressibility_from_surface_percent", NAN), 4),
+                        fmt_g(x.value("hold_time_s", NAN), 3),
+                        x.value("converged", false) ? "yes" : "no (still creeping)",
+                        fmt_g(x.value("mean_overlap_per_diameter", NAN), 3)});
+      curve.stress.push_back(x.value("normal_stress_Pa", NAN));
+      curve.from_split.push_back(x.value("compressibility_percent", NAN));
+      curve.from_surface.push_back(x.value("compressibility_from_surface_percent", NAN));
+    }
+    page.raw(table_html(t));
+    if (!curve.stress.empty()) {
+      Figure f = compressibility_figure("compressibility", curve);
+      f.caption = "Compressibility of the bed under the stress-controlled piston at each normal stress (the "
+                  "piston's force over the vessel's cross-section), from the split height (the instrument's "
+                  "definition) and from the surface where the piston first met the bed.";
+      page.raw(sink.html(f));
+    }
+  }
   page.section("bed", "The bed");
   if (const auto pv = last_vtk(dir, "particles")) {
     try {

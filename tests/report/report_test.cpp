@@ -239,6 +239,40 @@ TEST(ReportRun, SingleRunHasSummaryTracesEnergyGradientAndBed) {
   expect_browser_ok(r.path, "report_tiny_run", 3);
 }
 
+// A run of the compressibility test (summary.json "compressibility", piston rows in trace.csv):
+// the report gains its table and its curve, and the piston's rows stay out of the blade's trace.
+TEST(ReportRun, CompressibilityRunHasItsTableAndCurve) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const fs::path run = fresh("cps-run");
+  fs::copy(tiny_study() / "points" / "001", run, fs::copy_options::recursive);
+  nlohmann::json s = nlohmann::json::parse(read(run / "summary.json"));
+  nlohmann::json c = {{"method", "compressibility"}, {"reference_height_m", 0.025},
+                      {"surface_height_m", 0.0262}, {"points", nlohmann::json::array()}};
+  for (double set : {1000.0, 2000.0, 4000.0})
+    c["points"].push_back({{"set_stress_Pa", set}, {"normal_stress_Pa", 0.999 * set},
+                           {"overshoot_percent", 0.0}, {"height_m", 0.026 - 1e-7 * set},
+                           {"compressibility_percent", -4.0 + 1e-3 * set},
+                           {"compressibility_from_surface_percent", 0.7 + 1e-3 * set},
+                           {"hold_time_s", 0.3}, {"converged", set > 1000.0},
+                           {"mean_overlap_per_diameter", 1e-6 * set}});
+  s["compressibility"] = c;
+  write(run / "summary.json", s.dump(2));
+  {
+    std::ofstream t(run / "trace.csv", std::ios::app);
+    t << "9.0,piston_1000Pa,0.026,1.96,0.0,0.0001\n";
+  }
+  ReportOptions o;
+  o.out_dir = (fs::path(ft4test::tmp_dir()) / "cps-run-report").string();
+  const ReportOutcome r = make_report(run.string(), o);
+  EXPECT_EQ(r.completeness, Completeness::complete);
+  EXPECT_EQ(r.figures, 4);  // traces, energy gradient, compressibility, bed
+  const std::string html = read(r.path);
+  EXPECT_NE(html.find("id=\"compressibility\""), std::string::npos);
+  EXPECT_NE(html.find("no (still creeping)"), std::string::npos);
+  EXPECT_NE(html.find("Compressibility against normal stress"), std::string::npos);
+  expect_browser_ok(r.path, "report_cps_run", 4);
+}
+
 TEST(ReportBadInput, NotAFolderOfAnyKindIsAClearError) {
   const fs::path d = fresh("not-a-study");
   write(d / "notes.txt", "hello\n");
