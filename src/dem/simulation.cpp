@@ -405,7 +405,10 @@ void Simulation::step() {
   time_ += dt_;
   ++steps_;
   for (Wall& w : walls_)
-    if (w.control.active) w.control.offset += w.control.direction * (w.control.speed * dt_);
+    if (w.control.active) {
+      w.control.offset += w.control.direction * (w.control.speed * dt_);
+      w.control.turned += w.control.spin * dt_;
+    }
   update_walls(time_);
   if (needs_rebuild()) rebuild();
   (this->*force_fn_)(true);
@@ -765,15 +768,19 @@ void Simulation::save_state(std::ostream& os) const {
   put_vec(os, wall_origin_at_build_);
   put_vec(os, wall_angle_at_build_);
   std::vector<Vec3> offsets;
-  std::vector<double> speeds, integrals;
+  std::vector<double> speeds, integrals, spins, turned;
   for (const Wall& w : walls_) {
     offsets.push_back(w.control.offset);
     speeds.push_back(w.control.speed);
     integrals.push_back(w.control.integral);
+    spins.push_back(w.control.spin);
+    turned.push_back(w.control.turned);
   }
   put_vec(os, offsets);
   put_vec(os, speeds);
   put_vec(os, integrals);
+  put_vec(os, spins);
+  put_vec(os, turned);
 }
 
 void Simulation::load_state(std::istream& is) {
@@ -796,10 +803,12 @@ void Simulation::load_state(std::istream& is) {
   get_vec(is, wo, "the wall origins at the last neighbour build");
   get_vec(is, wa, "the wall angles at the last neighbour build");
   std::vector<Vec3> offsets;
-  std::vector<double> speeds, integrals;
+  std::vector<double> speeds, integrals, spins, turned;
   get_vec(is, offsets, "the load-controlled walls' offsets");
   get_vec(is, speeds, "the load-controlled walls' speeds");
   get_vec(is, integrals, "the load-controlled walls' integral terms");
+  get_vec(is, spins, "the load-controlled walls' spins");
+  get_vec(is, turned, "the load-controlled walls' rotations");
   // Every array must agree with the particle count and every index point into its table, so
   // that a file that passed its checksum but not ours (a fuzzer's) cannot index out of range.
   const std::size_t n = p_.x.size();
@@ -820,13 +829,17 @@ void Simulation::load_state(std::istream& is) {
   check_size(offsets.size(), walls_.size(), "the load-controlled walls' offsets");
   check_size(speeds.size(), walls_.size(), "the load-controlled walls' speeds");
   check_size(integrals.size(), walls_.size(), "the load-controlled walls' integral terms");
+  check_size(spins.size(), walls_.size(), "the load-controlled walls' spins");
+  check_size(turned.size(), walls_.size(), "the load-controlled walls' rotations");
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     if (!std::isfinite(offsets[k].x + offsets[k].y + offsets[k].z) || !std::isfinite(speeds[k]) ||
-        !std::isfinite(integrals[k]))
+        !std::isfinite(integrals[k]) || !std::isfinite(spins[k]) || !std::isfinite(turned[k]))
       throw InputError("wall " + std::to_string(k) + " has a load-control state that is not finite");
     walls_[k].control.offset = offsets[k];
     walls_[k].control.speed = speeds[k];
     walls_[k].control.integral = integrals[k];
+    walls_[k].control.spin = spins[k];
+    walls_[k].control.turned = turned[k];
   }
   if (wo.size() > walls_.size())
     throw InputError("the state holds " + std::to_string(wo.size()) +

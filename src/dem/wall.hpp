@@ -62,9 +62,9 @@ struct Motion {
 /// pressed harder than the target, and the integral term removes the lag a creeping bed would
 /// leave (a proportional law alone holds a bed that creeps at v_c short of its target by
 /// v_c band / max_speed). integral_time = 0: proportional only. A stress target is
-/// target_force = stress * area. Rotation still follows the prescribed motion (its segments'
-/// angular velocity, e.g. a shear head); the segments' linear velocity must be zero. Works for
-/// any wall type.
+/// target_force = stress * area. Rotation follows the prescribed motion (its segments' angular
+/// velocity) plus `spin`, which the driver may change at any step (a shear head); the segments'
+/// linear velocity must be zero. Works for any wall type.
 struct LoadControl {
   bool active = false;
   Vec3 direction{0.0, 0.0, -1.0};  ///< unit: the way the wall moves to press harder
@@ -73,6 +73,9 @@ struct LoadControl {
   double band = 0.5;               ///< of target_force, in (0, 1]
   double integral_time = 0.0;      ///< s, >= 0 (0 = no integral term)
   // State (checkpointed with the simulation).
+  double spin = 0.0;               ///< rad/s about motion.axis, set by whoever drives the wall
+                                   ///< (a shear head turned while its load is controlled)
+  double turned = 0.0;             ///< rad: the spin's rotation so far
   Vec3 offset{};                   ///< m: the controller's translation so far
   double speed = 0.0;              ///< m/s along direction, from the last force evaluation
   double integral = 0.0;           ///< N: the integral term I
@@ -116,6 +119,8 @@ struct Wall {
     if (control.active) {
       origin += control.offset;
       velocity += control.direction * control.speed;
+      angle += control.turned;
+      angular_velocity += control.spin;
     }
     cos_angle = std::cos(angle);
     sin_angle = std::sin(angle);

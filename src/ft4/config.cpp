@@ -168,7 +168,9 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     std::optional<io::ConfigTable> p = root.optional_table("protocol");
     if (p) {
       c.protocol_method =
-          p->get_choice("method", {"stages", "stability_vfr", "compressibility"}, "stages");
+          p->get_choice("method",
+                        {"stages", "stability_vfr", "compressibility", "shear_cell", "wall_friction"},
+                        "stages");
       if (c.protocol_method == "stages") c.protocol_method.clear();
       const bool method = !c.protocol_method.empty();
       const bool vfr = c.protocol_method == "stability_vfr";
@@ -220,7 +222,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     c.conditioning = conditioning;
     if (c.protocol_method == "stability_vfr") {
       c.stages = stability_vfr_stages(c);
-    } else if (c.protocol_method == "compressibility") {
+    } else if (c.protocol_method == "compressibility" || c.shears()) {
       if (conditioning) {
         c.stages.push_back({"conditioning_down", -1, -helix, tip, stroke, "", 0});
         c.stages.push_back({"conditioning_up", 1, -helix, tip, stroke, "", 0});
@@ -233,6 +235,62 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
       c.stages.push_back({"test_down", -1, helix, tip, stroke, "BFE", 0});
       c.stages.push_back({"test_up", 1, -helix, tip, stroke, "SE", 0});
     }
+  }
+  root.require(c.shears() || !root.has("shear"), "shear",
+               "applies to [protocol] method = \"shear_cell\" or \"wall_friction\" only");
+  if (auto t = root.optional_table("shear")) {
+    ShearParams& q = c.shear;
+    q.preshear_stress = t->get_double("preshear_stress", q.preshear_stress);
+    t->require(q.preshear_stress > 0.0 && std::isfinite(q.preshear_stress), "preshear_stress",
+               "must be > 0 Pa");
+    if (t->has("shear_stresses")) q.shear_stresses = t->get_doubles("shear_stresses");
+    t->require(!q.shear_stresses.empty(), "shear_stresses", "must list at least one normal stress (Pa)");
+    for (std::size_t k = 0; k < q.shear_stresses.size(); ++k)
+      t->require(q.shear_stresses[k] > 0.0 && q.shear_stresses[k] < q.preshear_stress &&
+                     (k == 0 || q.shear_stresses[k] < q.shear_stresses[k - 1]),
+                 "shear_stresses", "must be > 0 Pa, below preshear_stress and decreasing");
+    q.head_stl = t->get_string("head_stl", "");
+    q.head_stl_scale = t->get_double("head_stl_scale", 1.0);
+    t->require(q.head_stl_scale > 0.0, "head_stl_scale", "must be > 0 (0.001 for an STL in mm)");
+    q.head_diameter = t->get_double("head_diameter", q.head_diameter);
+    t->require(q.head_diameter > 0.0 && q.head_diameter <= c.vessel_diameter, "head_diameter",
+               "must be > 0 m and at most the vessel's diameter");
+    q.vanes = static_cast<int>(t->get_int("vanes", q.vanes));
+    t->require(q.vanes >= 2 && q.vanes <= 72, "vanes", "must be 2 to 72");
+    q.vane_height = t->get_double("vane_height", q.vane_height);
+    t->require(q.vane_height > 0.0, "vane_height", "must be > 0 m");
+    q.vane_thickness = t->get_double("vane_thickness", q.vane_thickness);
+    t->require(q.vane_thickness > 0.0 && q.vane_thickness < 0.1 * q.head_diameter, "vane_thickness",
+               "must be > 0 m and below a tenth of the head's diameter");
+    q.head_material = t->get_string("head_material", "");
+    q.clearance = t->get_double("clearance", q.clearance);
+    t->require(q.clearance >= 0.0, "clearance", "must be >= 0 m");
+    q.spin = t->get_double("spin", q.spin);
+    t->require(q.spin > 0.0 && std::isfinite(q.spin), "spin", "must be > 0 rad/s");
+    q.max_speed = t->get_double("max_speed", q.max_speed);
+    t->require(q.max_speed > 0.0 && std::isfinite(q.max_speed), "max_speed", "must be > 0 m/s");
+    q.band = t->get_double("band", q.band);
+    t->require(q.band > 0.0 && q.band <= 1.0, "band", "must be in (0, 1] (of the set force)");
+    q.window = t->get_double("window", q.window);
+    t->require(q.window > 0.0, "window", "must be > 0 s");
+    q.load_time = t->get_double("load_time", q.load_time);
+    q.load_time_max = t->get_double("load_time_max", q.load_time_max);
+    t->require(q.load_time >= q.window && q.load_time_max >= q.load_time, "load_time_max",
+               "must be >= load_time >= window > 0 s");
+    q.rotation_min = t->get_double("rotation_min", q.rotation_min);
+    q.preshear_rotation_min = t->get_double("preshear_rotation_min", q.preshear_rotation_min);
+    t->require(q.preshear_rotation_min >= 0.0 && q.rotation_max > q.preshear_rotation_min,
+               "preshear_rotation_min", "must be >= 0 rad and below rotation_max");
+    q.rotation_max = t->get_double("rotation_max", q.rotation_max);
+    t->require(q.rotation_min >= 0.0 && q.rotation_max > q.rotation_min, "rotation_max",
+               "must be > rotation_min >= 0 rad");
+    q.steady_tolerance = t->get_double("steady_tolerance", q.steady_tolerance);
+    t->require(q.steady_tolerance > 0.0 && q.steady_tolerance < 1.0, "steady_tolerance", "must be in (0, 1)");
+    q.failure_drop = t->get_double("failure_drop", q.failure_drop);
+    t->require(q.failure_drop > 0.0 && q.failure_drop < 1.0, "failure_drop", "must be in (0, 1)");
+    q.stress_tolerance = t->get_double("stress_tolerance", q.stress_tolerance);
+    t->require(q.stress_tolerance > 0.0 && q.stress_tolerance < 1.0, "stress_tolerance", "must be in (0, 1)");
+    t->finish();
   }
   root.require(c.protocol_method == "compressibility" || !root.has("compressibility"),
                "compressibility", "applies to [protocol] method = \"compressibility\" only");
@@ -295,12 +353,15 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
       if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) return true;
     return false;
   };
+  if (!c.shear.head_material.empty() && c.material_index(c.shear.head_material) < 0)
+    throw InputError(path + ": shear.head_material: \"" + c.shear.head_material +
+                     "\" is not a [materials] entry");
   if (!c.compression.piston_material.empty() &&
       c.material_index(c.compression.piston_material) < 0)
     throw InputError(path + ": compressibility.piston_material: \"" +
                      c.compression.piston_material + "\" is not a [materials] entry");
   for (const std::string& other : {c.bed_material, c.vessel_material, c.blade_material,
-                                   c.piston_material()})
+                                   c.piston_material(), c.head_material()})
     if (!has_pair(c.bed_material, other))
       throw InputError(path + ": interactions: no [[interactions]] entry for materials \"" +
                        c.bed_material + "\" and \"" + other + "\"");
@@ -401,6 +462,27 @@ std::string resolved_toml(const Ft4Config& c) {
       for (std::size_t k = 0; k < c.flow_rate_tip_speeds.size(); ++k)
         o << (k ? ", " : "") << num(c.flow_rate_tip_speeds[k]);
       o << "]  # m/s\n";
+    }
+    if (c.shears()) {
+      const ShearParams& q = c.shear;
+      o << "\n[shear]\npreshear_stress = " << num(q.preshear_stress) << "  # Pa\nshear_stresses = [";
+      for (std::size_t k = 0; k < q.shear_stresses.size(); ++k)
+        o << (k ? ", " : "") << num(q.shear_stresses[k]);
+      o << "]  # Pa\n";
+      if (!q.head_stl.empty())
+        o << "head_stl = " << str(q.head_stl) << "\nhead_stl_scale = " << num(q.head_stl_scale) << "\n";
+      o << "head_diameter = " << num(q.head_diameter) << "  # m\nvanes = " << q.vanes
+        << "\nvane_height = " << num(q.vane_height) << "  # m\nvane_thickness = "
+        << num(q.vane_thickness) << "  # m\n";
+      if (!q.head_material.empty()) o << "head_material = " << str(q.head_material) << "\n";
+      o << "clearance = " << num(q.clearance) << "  # m\nspin = " << num(q.spin)
+        << "  # rad/s\nmax_speed = " << num(q.max_speed) << "  # m/s\nband = " << num(q.band)
+        << "\nload_time = " << num(q.load_time) << "  # s\nload_time_max = " << num(q.load_time_max)
+        << "  # s\npreshear_rotation_min = " << num(q.preshear_rotation_min)
+        << "  # rad\nrotation_min = " << num(q.rotation_min) << "  # rad\nrotation_max = "
+        << num(q.rotation_max) << "  # rad\nwindow = " << num(q.window)
+        << "  # s\nsteady_tolerance = " << num(q.steady_tolerance) << "\nfailure_drop = "
+        << num(q.failure_drop) << "\nstress_tolerance = " << num(q.stress_tolerance) << "\n";
     }
     if (c.protocol_method == "compressibility") {
       const CompressionParams& q = c.compression;

@@ -51,6 +51,33 @@ struct CompressionParams {
   double stress_tolerance = 0.02;    ///< the window's mean stress within this of the set point
 };
 
+/// The rotational shear cell (method "shear_cell") and the wall-friction test ("wall_friction"),
+/// the [shear] table (shear.hpp).
+struct ShearParams {
+  double preshear_stress = 9000.0;   ///< Pa
+  std::vector<double> shear_stresses{7000.0, 6000.0, 5000.0, 4000.0, 3000.0};  ///< Pa, decreasing
+  std::string head_stl;              ///< "" = generated: vaned head (shear cell), flat disc (wall)
+  double head_stl_scale = 1.0;
+  double head_diameter = 0.048;      ///< m
+  int vanes = 18;
+  double vane_height = 0.002;        ///< m
+  double vane_thickness = 0.001;     ///< m
+  std::string head_material;         ///< "" = the blade's (the wall coupon, for wall friction)
+  double clearance = 0.001;          ///< m above the top sphere at the start
+  double spin = 0.5;                 ///< rad/s while shearing (tip speed = spin * radius)
+  double max_speed = 0.005;          ///< m/s, the normal-load controller (dem::LoadControl)
+  double band = 0.1;
+  double load_time = 0.1;            ///< s at the normal stress before turning (at least)
+  double load_time_max = 1.0;        ///< s: turning starts by then in any case
+  double preshear_rotation_min = 0.3;  ///< rad a pre-shear turns before it may be steady
+  double rotation_min = 0.05;        ///< rad a shear point turns before a failure is accepted
+  double rotation_max = 1.0;         ///< rad: a point ends by then
+  double window = 0.1;               ///< s: the moving window of the shear stress
+  double steady_tolerance = 0.03;    ///< two consecutive windows' means within this: steady
+  double failure_drop = 0.05;        ///< shear: failure when tau falls this far below its peak
+  double stress_tolerance = 0.02;    ///< of the set normal stress, to begin turning
+};
+
 struct Ft4Config {
   std::string file;  ///< where it was read from (for messages and relative paths)
   // [simulation]
@@ -107,11 +134,14 @@ struct Ft4Config {
   int stability_tests = 7;           ///< stability_vfr: repeat tests at tip_speed (1..7)
   std::vector<double> flow_rate_tip_speeds{0.1, 0.07, 0.04, 0.01};  ///< m/s, stability_vfr
   CompressionParams compression;     ///< method = "compressibility"
+  ShearParams shear;                 ///< method = "shear_cell" or "wall_friction"
   /// method = "compressibility" on a prepared bed with conditioning: the settled bed is split
   /// after the conditioning cycle (as the instrument does), not right after the settling.
   bool split_after_conditioning() const {
-    return protocol_method == "compressibility" && conditioning && bed_load.empty() && splits();
+    return (protocol_method == "compressibility" || shears()) && conditioning && bed_load.empty() &&
+           splits();
   }
+  bool shears() const { return protocol_method == "shear_cell" || protocol_method == "wall_friction"; }
   // [output]
   double trace_interval = 1e-3;      ///< s
   double vtk_interval = 0.5;         ///< s of simulated time; 0 = no VTK
@@ -126,6 +156,9 @@ struct Ft4Config {
   /// A path of the configuration, resolved against base_dir (absolute paths unchanged).
   std::string resolve_path(const std::string& path) const;
   double blade_radius() const { return 0.5 * blade.diameter; }
+  const std::string& head_material() const {
+    return shear.head_material.empty() ? blade_material : shear.head_material;
+  }
   const std::string& piston_material() const {
     return compression.piston_material.empty() ? blade_material : compression.piston_material;
   }

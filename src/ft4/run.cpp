@@ -19,6 +19,7 @@
 #include "ft4/bed_prep.hpp"
 #include "ft4/energy_gradient.hpp"
 #include "ft4/piston.hpp"
+#include "ft4/shear.hpp"
 #include "ft4/state_io.hpp"
 #include "io/vtk.hpp"
 
@@ -144,6 +145,31 @@ std::vector<std::unique_ptr<Step>> make_steps(const Ft4Config& c, const dem::Tri
     for (std::size_t k = 0; k < c.compression.stresses.size(); ++k)
       steps.push_back(std::make_unique<PistonStep>(c, static_cast<int>(k), piston));
   }
+  if (c.shears()) {
+    std::shared_ptr<const BladeGroup> before = c.stages.empty() ? nullptr : group;
+    if (split_later) steps.push_back(std::make_unique<SplitStep>(c, before));
+    auto head = std::make_shared<ShearGroup>();
+    head->mesh = shear_head_mesh(c);
+    head->zmin = head->mesh.size() ? mesh_zmin(head->mesh) : 0.0;
+    head->blade = before;
+    using K = ShearStep::Kind;
+    const ShearParams& q = c.shear;
+    int k = 0;
+    auto add = [&](K kind, double stress) {
+      steps.push_back(std::make_unique<ShearStep>(c, k++, kind, stress, head));
+    };
+    // Shear cell (ASTM D7891): a pre-shear at the consolidation stress before each shear point.
+    // Wall friction: one pre-shear, then each lower stress sheared to a steady state.
+    add(K::preshear, q.preshear_stress);
+    for (double s : q.shear_stresses) {
+      if (c.protocol_method == "shear_cell") {
+        add(K::shear, s);
+        add(K::preshear, q.preshear_stress);
+      } else {
+        add(K::preshear, s);
+      }
+    }
+  }
   return steps;
 }
 
@@ -250,6 +276,13 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
                                                 "piston face's height (m), F the normal force "
                                                 "on it (N), T its torque (N m), E its work on "
                                                 "the bed within the phase (J)"
+                                              : "") +
+                              std::string(c.shears()
+                                              ? "; in the preshear_ and shear_ phases "
+                                                "blade_height is the shear head's lowest point "
+                                                "(m), F the normal force on it (N), T the torque "
+                                                "resisting its turn (N m), E the angle turned "
+                                                "in the phase (rad)"
                                               : "") +
                               "\nt,phase,blade_height,F,T,E\n");
   }

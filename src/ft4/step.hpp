@@ -61,10 +61,23 @@ struct PistonRecord {
   double creep_rate = 0.0;        ///< 1/s: the bed's strain rate over the last window
 };
 
+/// What a shear step measured (shear.hpp).
+struct ShearRecord {
+  std::string kind;            ///< "preshear" or "shear"
+  double set_stress = 0.0;     ///< Pa, the normal stress asked for
+  double sigma = 0.0;          ///< Pa, the mean normal stress over the result's window
+  double tau = 0.0;            ///< Pa: steady (pre-shear, wall friction) or failure (peak)
+  double peak_tau = 0.0;       ///< Pa, the largest window mean while turning
+  double rotation = 0.0;       ///< rad turned
+  double height = 0.0;         ///< m, the head's lowest point at the end
+  bool steady = false;         ///< the shear stress settled (two windows within tolerance)
+  bool failed = false;         ///< the shear stress fell from a peak (a shear point)
+};
+
 /// What a step measured, for summary.json.
 struct StepRecord {
   std::string name;
-  std::string kind;                ///< "settle", "split", "blade_traverse", "piston"
+  std::string kind;                ///< "settle", "split", "blade_traverse", "piston", "shear"
   std::string record;              ///< the summary key of its energy: "BFE", "SE" or ""
   double energy = 0.0;             ///< J, Eq. 13 from the sampled F and T (traverses); the
                                    ///< piston's work on the bed (piston steps)
@@ -74,6 +87,7 @@ struct StepRecord {
   bool converged = true;           ///< settle: the kinetic energy fell below the threshold in
                                    ///< time; piston: the set point was held by the criterion
   PistonRecord piston;             ///< piston steps
+  ShearRecord shear;               ///< shear steps
 };
 
 class Step {

@@ -6,6 +6,7 @@
 
 #include "core/version.hpp"
 #include "ft4/indices.hpp"
+#include "ft4/shear.hpp"
 
 namespace ft4dem::ft4 {
 
@@ -18,6 +19,7 @@ RunSummary summarize(const std::vector<StepRecord>& records) {
   for (const StepRecord& r : records) {
     if (r.kind == "settle") out.settled = r.converged;
     if (r.kind == "piston") out.pistons.push_back(r);
+    if (r.kind == "shear") out.shears.push_back(r);
     if (r.kind != "blade_traverse") continue;
     out.stages.push_back({r.name, r.record, r.energy, r.work_check, r.distance, r.energy_torque});
     if (r.record == "BFE") out.bfe = r.energy;
@@ -160,6 +162,94 @@ std::string summary_json(const Ft4Config& c, const std::string& hash, const RunS
     }
     p["converged"] = all;
     j["compressibility"] = p;
+  }
+  if (c.shears()) {
+    const ShearParams& q = c.shear;
+    json p;
+    p["method"] = c.protocol_method;
+    p["units"] = {{"points.set_stress_Pa", "Pa"}, {"points.normal_stress_Pa", "Pa"},
+                  {"points.shear_stress_Pa", "Pa"}, {"points.peak_shear_stress_Pa", "Pa"},
+                  {"points.rotation_rad", "rad"}, {"points.height_m", "m"},
+                  {"head_radius_m", "m"}, {"spin_rad_per_s", "rad/s"}, {"tip_speed_m_per_s", "m/s"},
+                  {"inertial_number", "1"}};
+    const double r = 0.5 * q.head_diameter;
+    p["head_radius_m"] = r;
+    p["head"] = q.head_stl.empty() ? (c.protocol_method == "shear_cell" ? "vaned" : "disc") : q.head_stl;
+    p["spin_rad_per_s"] = q.spin;
+    p["tip_speed_m_per_s"] = q.spin * r;
+    p["points"] = json::array();
+    double rho = 0.0;
+    for (const auto& m : c.materials)
+      if (m.name == c.bed_material) rho = m.density;
+    for (const StepRecord& s : out.shears) {
+      const ShearRecord& x = s.shear;
+      json e = {{"name", s.name}, {"kind", x.kind}, {"set_stress_Pa", x.set_stress},
+                {"normal_stress_Pa", x.sigma}, {"shear_stress_Pa", x.tau},
+                {"peak_shear_stress_Pa", x.peak_tau}, {"rotation_rad", x.rotation},
+                {"height_m", x.height}, {"steady", x.steady}, {"failed", x.failed},
+                {"converged", s.converged}};
+      if (c.protocol_method == "wall_friction" && x.sigma > 0)
+        e["wall_friction_angle_deg"] = std::atan(x.tau / x.sigma) * 180.0 / M_PI;
+      // Inertial number of the sheared layer (taken as 5 diameters thick): I = gamma_dot d /
+      // sqrt(sigma / rho_p); quasi-static below ~1e-3.
+      if (x.sigma > 0 && rho > 0)
+        e["inertial_number"] = q.spin * r / (5.0 * c.diameter_max) * c.diameter_max /
+                               std::sqrt(x.sigma / rho);
+      p["points"].push_back(e);
+    }
+    p["definitions"] = {
+        {"shear_stress_Pa", "tau = 3 T / (2 pi R^3) from the torque T resisting the head's turn "
+                            "(a uniform stress over a disc of radius R): the steady value (mean of "
+                            "the last window) for a pre-shear or a wall-friction point, the peak "
+                            "(largest window mean: the failure stress) for a shear point"},
+        {"normal_stress_Pa", "the head's axial force / (pi R^2), mean over the last window"},
+        {"inertial_number", "(spin R / 5 d) d / sqrt(normal stress / particle density): the "
+                            "sheared layer taken as 5 diameters"}};
+    if (c.protocol_method == "shear_cell") {
+      const YieldLocus y = yield_locus(out.shears);
+      json l = {{"points", y.points}, {"cohesion_Pa", y.cohesion},
+                {"cohesion_ci95_Pa", y.cohesion_ci95}, {"slope", y.slope},
+                {"angle_of_internal_friction_deg", y.phi_deg}, {"r2", y.r2},
+                {"preshear_normal_stress_Pa", y.preshear_sigma},
+                {"preshear_shear_stress_Pa", y.preshear_tau},
+                {"unconfined_yield_strength_Pa", y.uys}, {"major_principal_stress_Pa", y.mps},
+                {"mps_from_tangent_at_preshear", y.mps_through_tangent}};
+      l["FFC"] = y.ffc ? json(*y.ffc) : json(nullptr);
+      l["definitions"] = {
+          {"cohesion_Pa", "the intercept of the yield locus tau = c + sigma tan(phi), a least-"
+                          "squares line through the shear points' failure stresses; "
+                          "cohesion_ci95_Pa the half-width of its 95% interval (t, n - 2 dof)"},
+          {"unconfined_yield_strength_Pa", "sigma_c: the Mohr circle through the origin tangent "
+                                           "to the locus, 2 c (1 + sin phi) / cos phi"},
+          {"major_principal_stress_Pa", "sigma_1: the larger end of the Mohr circle through the "
+                                        "mean pre-shear point tangent to the locus (when the "
+                                        "pre-shear point lies above the fitted locus: the circle "
+                                        "tangent at it to a line of the locus's slope, and "
+                                        "mps_from_tangent_at_preshear is true)"},
+          {"FFC", "sigma_1 / sigma_c (null when sigma_c <= 0: free flowing)"}};
+      p["yield_locus"] = l;
+      p["units"]["yield_locus.cohesion_Pa"] = "Pa";
+      p["units"]["yield_locus.unconfined_yield_strength_Pa"] = "Pa";
+      p["units"]["yield_locus.major_principal_stress_Pa"] = "Pa";
+      p["units"]["yield_locus.angle_of_internal_friction_deg"] = "deg";
+      j["shear_cell"] = p;
+    } else {
+      // The wall yield locus: tau = c_w + sigma tan(phi_w) through the lower-stress points.
+      std::vector<StepRecord> pts;
+      for (std::size_t k = 1; k < out.shears.size(); ++k) {
+        StepRecord s = out.shears[k];
+        s.shear.kind = "shear";
+        pts.push_back(s);
+      }
+      const YieldLocus y = yield_locus(pts);
+      p["wall_yield_locus"] = {{"points", y.points}, {"adhesion_Pa", y.cohesion},
+                               {"adhesion_ci95_Pa", y.cohesion_ci95}, {"slope", y.slope},
+                               {"wall_friction_angle_deg", y.phi_deg}, {"r2", y.r2}};
+      p["units"]["wall_yield_locus.adhesion_Pa"] = "Pa";
+      p["units"]["wall_yield_locus.wall_friction_angle_deg"] = "deg";
+      p["units"]["points.wall_friction_angle_deg"] = "deg";
+      j["wall_friction"] = p;
+    }
   }
   return j.dump(2) + "\n";
 }

@@ -31,6 +31,7 @@ struct RunSummary {
   long blade_triangles = 0;
   std::vector<StageResult> stages;      ///< the blade traverses, in order
   std::vector<StepRecord> pistons;      ///< the compressibility test's set points, in order
+  std::vector<StepRecord> shears;       ///< the shear cell's or wall friction's points, in order
 };
 
 /// The summary of the steps' records: the traverses as stages, BFE and SE from the traverses

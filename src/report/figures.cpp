@@ -176,6 +176,34 @@ Figure compressibility_figure(const std::string& id, const CompressibilityCurve&
   return f;
 }
 
+Figure locus_figure(const std::string& id, const LocusPlot& p) {
+  Figure f;
+  f.id = id;
+  f.title = p.title;
+  std::ostringstream d, e;
+  double xmax = 0.0;
+  for (std::size_t i = 0; i < p.sigma.size(); ++i) {
+    d << num(p.sigma[i] / 1000.0) << ' ' << num(p.tau[i] / 1000.0) << '\n';
+    xmax = std::max(xmax, p.sigma[i]);
+  }
+  for (std::size_t i = 0; i < p.pre_sigma.size(); ++i) {
+    e << num(p.pre_sigma[i] / 1000.0) << ' ' << num(p.pre_tau[i] / 1000.0) << '\n';
+    xmax = std::max(xmax, p.pre_sigma[i]);
+  }
+  f.data["points.dat"] = d.str().empty() ? "NaN NaN\n" : d.str();
+  f.data["pre.dat"] = e.str().empty() ? "NaN NaN\n" : e.str();
+  std::ostringstream s;
+  s << COMMON << "set xlabel 'Normal stress, kPa'\nset ylabel 'Shear stress, kPa'\n"
+    << "set xrange [0:" << num(1.1 * xmax / 1000.0) << "]\nset yrange [0:*]\n"
+    << "set key top left font ',10' samplen 2\n"
+    << "plot 'points.dat' using 1:2 with points pt 7 ps 0.8 lc rgb '" << colour(0)
+    << "' title 'points', 'pre.dat' using 1:2 with points pt 5 ps 0.8 lc rgb '" << colour(1)
+    << "' title 'pre-shear', " << num(p.intercept / 1000.0) << " + " << num(p.slope)
+    << " * x with lines lw 1.5 lc rgb '" << colour(2) << "' title 'fitted locus'\n";
+  f.script = s.str();
+  return f;
+}
+
 Figure effect_figure(const std::string& id, const std::vector<FactorInfo>& factors, std::size_t fi,
                      const std::vector<std::string>& responses,
                      const std::vector<std::string>& units, const std::vector<EffectRun>& runs) {

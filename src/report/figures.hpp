@@ -38,6 +38,16 @@ struct CompressibilityCurve {
 };
 Figure compressibility_figure(const std::string& id, const CompressibilityCurve& curve);
 
+/// The shear cell's or wall-friction test's points (shear stress against normal stress, Pa) and
+/// the fitted locus tau = intercept + slope sigma.
+struct LocusPlot {
+  std::vector<double> sigma, tau;          ///< the points the locus is fitted to
+  std::vector<double> pre_sigma, pre_tau;  ///< pre-shear points
+  double intercept = 0.0, slope = 0.0;
+  std::string title;
+};
+Figure locus_figure(const std::string& id, const LocusPlot& plot);
+
 /// A factor of a design: its name, unit and the natural values at coded -1, 0, +1.
 struct FactorInfo {
   std::string name;

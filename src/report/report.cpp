@@ -313,6 +313,47 @@ ReportOutcome run_report(const std::string& dir, const std::string& out_dir, Gnu
       page.raw(sink.html(f));
     }
   }
+  for (const char* key : {"shear_cell", "wall_friction"}) {
+    if (!rf.has_summary || !rf.summary.contains(key) || !rf.summary[key].is_object()) continue;
+    const auto& c = rf.summary[key];
+    const bool cell = std::string(key) == "shear_cell";
+    page.section(key, cell ? "Shear cell" : "Wall friction");
+    analysis::SummaryTable t;
+    t.title = std::string(cell ? "Shear cell" : "Wall friction") + " points (summary.json " + key + ")";
+    t.header = {"point", "kind", "normal stress (Pa)", "shear stress (Pa)", "rotation (rad)",
+                cell ? "failed" : "wall friction angle (deg)", "inertial number"};
+    LocusPlot plot;
+    plot.title = cell ? "Yield locus" : "Wall yield locus";
+    bool first = true;
+    for (const auto& x : c.value("points", nlohmann::json::array())) {
+      const std::string kind = x.value("kind", "");
+      t.rows.push_back({x.value("name", ""), kind, fmt_g(x.value("normal_stress_Pa", NAN)),
+                        fmt_g(x.value("shear_stress_Pa", NAN)), fmt_g(x.value("rotation_rad", NAN), 3),
+                        cell ? (x.value("failed", false) ? "yes" : "no")
+                             : fmt_g(x.value("wall_friction_angle_deg", NAN), 4),
+                        fmt_g(x.value("inertial_number", NAN), 3)});
+      const bool fitted = cell ? kind == "shear" : !first;
+      (fitted ? plot.sigma : plot.pre_sigma).push_back(x.value("normal_stress_Pa", NAN));
+      (fitted ? plot.tau : plot.pre_tau).push_back(x.value("shear_stress_Pa", NAN));
+      first = false;
+    }
+    page.raw(table_html(t));
+    const auto l = c.value(cell ? "yield_locus" : "wall_yield_locus", nlohmann::json::object());
+    analysis::SummaryTable lt;
+    lt.title = cell ? "Yield locus and Mohr circles" : "Wall yield locus";
+    lt.header = {"quantity", "value"};
+    for (const auto& [k, v] : l.items())
+      if (k != "definitions") lt.rows.push_back({k, v.is_number() ? fmt_g(v.get<double>()) : v.dump()});
+    page.raw(table_html(lt));
+    plot.intercept = l.value(cell ? "cohesion_Pa" : "adhesion_Pa", 0.0);
+    plot.slope = l.value("slope", 0.0);
+    Figure f = locus_figure(std::string(key) + "_locus", plot);
+    f.caption = cell ? "Failure shear stress of each shear point and the pre-shear points against the normal "
+                       "stress, with the least-squares yield locus."
+                     : "Steady shear stress of the disc at each normal stress (the first, the pre-shear, "
+                       "apart), with the wall yield locus.";
+    page.raw(sink.html(f));
+  }
   page.section("bed", "The bed");
   if (const auto pv = last_vtk(dir, "particles")) {
     try {

@@ -16,8 +16,10 @@ Trace read_trace(const std::string& path) {
              cf = table.column("F"), cT = table.column("T"), ce = table.column("E");
   Trace tr;
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    // The compressibility test's piston rows are no blade trace (the report shows them apart).
-    if (table.cell(r, cp).rfind("piston_", 0) == 0) continue;
+    // The piston's and the shear head's rows are no blade trace (the report shows them apart).
+    const std::string& ph = table.cell(r, cp);
+    if (ph.rfind("piston_", 0) == 0 || ph.rfind("preshear_", 0) == 0 || ph.rfind("shear_", 0) == 0)
+      continue;
     tr.t.push_back(table.number(r, ct));
     tr.phase.push_back(table.cell(r, cp));
     tr.blade_height.push_back(table.number(r, ch));

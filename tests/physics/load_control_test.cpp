@@ -95,11 +95,15 @@ TEST(PhysicsLoadControl, PistonOnAHertzColumnReachesEachSetPoint) {
   }
 }
 
-// The controller's state (offset and speed) is part of the simulation's state: a checkpoint
-// taken mid-approach resumes to the same piston position and forces, bit for bit.
+// The controller's state (offset, speed, spin and the rotation turned) is part of the
+// simulation's state: a checkpoint taken mid-approach, the piston spinning, resumes to the same
+// piston position, angle and forces, bit for bit; the angle is the spin's integral.
 TEST(PhysicsLoadControl, CheckpointResumesBitForBit) {
   Column a = make_column(2.0);
+  a.sim.wall(a.piston).control.spin = 3.0;  // rad/s
   hold(a, 2.0, 0.01);
+  EXPECT_NEAR(a.sim.walls()[a.piston].angle, 3.0 * a.sim.time(), 1e-12);
+  EXPECT_EQ(a.sim.walls()[a.piston].angular_velocity, 3.0);
   std::stringstream state;
   a.sim.save_state(state);
   hold(a, 2.0, 0.02);
@@ -107,6 +111,8 @@ TEST(PhysicsLoadControl, CheckpointResumesBitForBit) {
   b.sim.load_state(state);
   hold(b, 2.0, 0.02);
   EXPECT_EQ(a.sim.walls()[a.piston].origin.z, b.sim.walls()[b.piston].origin.z);
+  EXPECT_EQ(a.sim.walls()[a.piston].angle, b.sim.walls()[b.piston].angle);
+  EXPECT_EQ(b.sim.walls()[b.piston].angular_velocity, 3.0);
   EXPECT_EQ(a.sim.wall_load(a.piston).force.z, b.sim.wall_load(b.piston).force.z);
   for (int k = 0; k < N; ++k) EXPECT_EQ(a.sim.particles().x[k].z, b.sim.particles().x[k].z);
 }

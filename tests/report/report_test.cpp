@@ -239,9 +239,10 @@ TEST(ReportRun, SingleRunHasSummaryTracesEnergyGradientAndBed) {
   expect_browser_ok(r.path, "report_tiny_run", 3);
 }
 
-// A run of the compressibility test (summary.json "compressibility", piston rows in trace.csv):
-// the report gains its table and its curve, and the piston's rows stay out of the blade's trace.
-TEST(ReportRun, CompressibilityRunHasItsTableAndCurve) {
+// A run folder with the compressibility test's and the shear cell's summaries (summary.json
+// "compressibility" and "shear_cell", piston rows in trace.csv): the report gains their tables,
+// the compressibility curve and the yield locus; the piston's rows stay out of the blade trace.
+TEST(ReportRun, CompressibilityAndShearCellRunHasTheirTablesAndCurves) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   const fs::path run = fresh("cps-run");
   fs::copy(tiny_study() / "points" / "001", run, fs::copy_options::recursive);
@@ -256,6 +257,14 @@ TEST(ReportRun, CompressibilityRunHasItsTableAndCurve) {
                            {"hold_time_s", 0.3}, {"converged", set > 1000.0},
                            {"mean_overlap_per_diameter", 1e-6 * set}});
   s["compressibility"] = c;
+  s["shear_cell"] = {{"method", "shear_cell"},
+                     {"points", {{{"name", "preshear_1"}, {"kind", "preshear"}, {"normal_stress_Pa", 9000.0},
+                                  {"shear_stress_Pa", 5000.0}, {"rotation_rad", 0.4}},
+                                 {{"name", "shear_3000Pa"}, {"kind", "shear"}, {"normal_stress_Pa", 3000.0},
+                                  {"shear_stress_Pa", 2100.0}, {"failed", true}},
+                                 {{"name", "shear_5000Pa"}, {"kind", "shear"}, {"normal_stress_Pa", 5000.0},
+                                  {"shear_stress_Pa", 3200.0}, {"failed", true}}}},
+                     {"yield_locus", {{"cohesion_Pa", 450.0}, {"slope", 0.55}, {"FFC", 4.2}}}};
   write(run / "summary.json", s.dump(2));
   {
     std::ofstream t(run / "trace.csv", std::ios::app);
@@ -265,12 +274,14 @@ TEST(ReportRun, CompressibilityRunHasItsTableAndCurve) {
   o.out_dir = (fs::path(ft4test::tmp_dir()) / "cps-run-report").string();
   const ReportOutcome r = make_report(run.string(), o);
   EXPECT_EQ(r.completeness, Completeness::complete);
-  EXPECT_EQ(r.figures, 4);  // traces, energy gradient, compressibility, bed
+  EXPECT_EQ(r.figures, 5);  // traces, energy gradient, compressibility, yield locus, bed
   const std::string html = read(r.path);
   EXPECT_NE(html.find("id=\"compressibility\""), std::string::npos);
   EXPECT_NE(html.find("no (still creeping)"), std::string::npos);
   EXPECT_NE(html.find("Compressibility against normal stress"), std::string::npos);
-  expect_browser_ok(r.path, "report_cps_run", 4);
+  EXPECT_NE(html.find("Shear cell</h2>"), std::string::npos);
+  EXPECT_NE(html.find("Yield locus and Mohr circles"), std::string::npos);
+  expect_browser_ok(r.path, "report_cps_run", 5);
 }
 
 TEST(ReportBadInput, NotAFolderOfAnyKindIsAClearError) {
