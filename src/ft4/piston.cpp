@@ -24,31 +24,39 @@ dem::TriangleMesh piston_mesh(const Ft4Config& c) {
   return dem::read_stl(c.resolve_path(c.compression.piston_stl), tr);
 }
 
+dem::Wall pressing_wall(const PressingWall& p) {
+  dem::Wall w;
+  w.name = p.name;
+  w.material = p.material;
+  if (!p.mesh || p.mesh->size() == 0) {
+    w.type = dem::WallType::disc;
+    w.point = {0.0, 0.0, 0.0};
+    w.normal = {0.0, 0.0, -1.0};  // the face looks down at the bed
+    w.radius = p.disc_radius;
+    w.motion.origin0 = {0.0, 0.0, p.face_z};
+  } else {
+    w.type = dem::WallType::mesh;
+    w.mesh = *p.mesh;
+    w.grid = dem::MeshGrid(w.mesh, p.grid_cell);
+    w.motion.origin0 = {0.0, 0.0, p.face_z - p.zmin};
+  }
+  w.motion.axis = {0.0, 0.0, 1.0};
+  w.control.active = true;
+  w.control.direction = {0.0, 0.0, -1.0};
+  w.control.target_force = p.force;
+  w.control.max_speed = p.max_speed;
+  w.control.band = p.band;
+  w.control.integral_time = p.integral_time;
+  return w;
+}
+
 void PistonGroup::add_piston(const Ft4Config& c, dem::Simulation& sim, const RunState& st,
                              double force) const {
-  dem::Wall p;
-  p.name = "piston";
-  p.material = sim.material_index(c.piston_material());
-  if (mesh.size() == 0) {
-    p.type = dem::WallType::disc;
-    p.point = {0.0, 0.0, 0.0};
-    p.normal = {0.0, 0.0, -1.0};  // the face looks down at the bed
-    p.radius = 0.5 * c.vessel_diameter - c.compression.piston_gap;
-    p.motion.origin0 = {0.0, 0.0, st.bed.top + c.compression.clearance};
-  } else {
-    p.type = dem::WallType::mesh;
-    p.mesh = mesh;
-    p.grid = dem::MeshGrid(p.mesh, std::max(c.diameter_max, 1e-4));
-    p.motion.origin0 = {0.0, 0.0, st.bed.top + c.compression.clearance - zmin};
-  }
-  p.motion.axis = {0.0, 0.0, 1.0};
-  p.control.active = true;
-  p.control.direction = {0.0, 0.0, -1.0};
-  p.control.target_force = force;
-  p.control.max_speed = c.compression.max_speed;
-  p.control.band = c.compression.band;
-  p.control.integral_time = c.compression.integral_time;
-  sim.add_wall(std::move(p));
+  const CompressionParams& q = c.compression;
+  sim.add_wall(pressing_wall({"piston", sim.material_index(c.piston_material()), &mesh, zmin,
+                              0.5 * c.vessel_diameter - q.piston_gap, st.bed.top + q.clearance,
+                              force, q.max_speed, q.band, q.integral_time,
+                              std::max(c.diameter_max, 1e-4)}));
 }
 
 double PistonGroup::face_height(const dem::Simulation& sim) const {

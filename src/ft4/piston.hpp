@@ -28,6 +28,20 @@ struct PistonGroup {
   double face_height(const dem::Simulation& sim) const;
 };
 
+/// A wall that presses down on the bed under load control (dem::LoadControl along -z): a disc
+/// of `disc_radius` facing down when `mesh` is empty, else the mesh (its lowest point, `zmin`
+/// in its frame, is the face); the face starts at `face_z`. Shared by the piston and the shear
+/// head.
+struct PressingWall {
+  std::string name;
+  int material = 0;
+  const dem::TriangleMesh* mesh = nullptr;  ///< null or empty: the disc
+  double zmin = 0.0, disc_radius = 0.0, face_z = 0.0;  ///< m
+  double force = 0.0, max_speed = 0.0, band = 0.1, integral_time = 0.0;
+  double grid_cell = 1e-4;  ///< m, the mesh grid's cell
+};
+dem::Wall pressing_wall(const PressingWall& p);
+
 /// The piston mesh of a configuration: the user's STL (compressibility.piston_stl), or empty.
 dem::TriangleMesh piston_mesh(const Ft4Config& c);
 

@@ -8,6 +8,7 @@
 #include <boost/math/distributions/students_t.hpp>
 
 #include "dem/geometry/stl.hpp"
+#include "ft4/piston.hpp"
 #include "ft4/state_io.hpp"
 
 namespace ft4dem::ft4 {
@@ -80,27 +81,10 @@ double ShearGroup::area(const Ft4Config& c) const {
 
 void ShearGroup::add_head(const Ft4Config& c, dem::Simulation& sim, const RunState& st,
                           double force) const {
-  dem::Wall w;
-  w.name = "shear_head";
-  w.material = sim.material_index(c.head_material());
-  if (mesh.size() == 0) {
-    w.type = dem::WallType::disc;
-    w.point = {0.0, 0.0, 0.0};
-    w.normal = {0.0, 0.0, -1.0};
-    w.radius = radius(c);
-  } else {
-    w.type = dem::WallType::mesh;
-    w.mesh = mesh;
-    w.grid = dem::MeshGrid(w.mesh, std::max(c.diameter_max, 1e-4));
-  }
-  w.motion.origin0 = {0.0, 0.0, st.bed.top + c.shear.clearance - zmin};
-  w.motion.axis = {0.0, 0.0, 1.0};
-  w.control.active = true;
-  w.control.direction = {0.0, 0.0, -1.0};
-  w.control.target_force = force;
-  w.control.max_speed = c.shear.max_speed;
-  w.control.band = c.shear.band;
-  sim.add_wall(std::move(w));
+  const ShearParams& q = c.shear;
+  sim.add_wall(pressing_wall({"shear_head", sim.material_index(c.head_material()), &mesh, zmin,
+                              radius(c), st.bed.top + q.clearance, force, q.max_speed, q.band,
+                              0.0, std::max(c.diameter_max, 1e-4)}));
 }
 
 ShearStep::ShearStep(const Ft4Config& c, int index, Kind kind, double stress,
