@@ -62,10 +62,16 @@ AcquisitionResult propose_batch(const std::vector<const GaussianProcess*>& gps, 
   };
   AcquisitionResult result;
   result.surrogate_share_before = share();
+  // A candidate equal to one already picked is never picked again in the same batch: posterior
+  // draws repeat (a chain that rejects a proposal stays put), and with a nugget the variance at
+  // a picked point stays large enough for it to win again -- a point simulated twice with one
+  // seed gives the same result twice.
+  std::vector<char> taken(static_cast<std::size_t>(nc), 0);
   for (int b = 0; b < batch; ++b) {
     double best = -std::numeric_limits<double>::infinity();
-    Eigen::Index best_c = 0;
+    Eigen::Index best_c = -1;
     for (Eigen::Index c = ns; c < ns + nc; ++c) {
+      if (taken[static_cast<std::size_t>(c - ns)]) continue;
       double gain = 0;
       for (std::size_t i = 0; i < m; ++i) {
         const double denom = std::max(0.0, cov[i](c, c)) + nugget[i];
@@ -80,6 +86,10 @@ AcquisitionResult propose_batch(const std::vector<const GaussianProcess*>& gps, 
         best_c = c;
       }
     }
+    if (best_c < 0) break;  // every candidate taken
+    for (Eigen::Index c = ns; c < ns + nc; ++c)
+      if ((all.row(c) - all.row(best_c)).cwiseAbs().maxCoeff() <= 1e-12)
+        taken[static_cast<std::size_t>(c - ns)] = 1;
     AcquisitionPick pick;
     pick.u = all.row(best_c).transpose();
     pick.gain = best;

@@ -103,7 +103,10 @@ double distance_to_curve(const std::vector<Eigen::VectorXd>& curve, const Eigen:
 
 TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
   // Both quantities depend on mu_s and mu_r only through u_s + u_r: the measurements fix the
-  // sum, not the split. Five replicates with truths on different ridges.
+  // sum, not the split. Five replicates with truths on different ridges. A 95% region holds
+  // the truth with probability 0.95, so at least 4 of 5 must (P = 0.977 when the region is
+  // right); every truth must lie on the reported ridge.
+  int covered = 0;
   for (std::uint64_t r = 0; r < 5; ++r) {
     auto t = standin::truth_of(standin::Function::ridge2, 100 + r);
     const CalibrationInput in = standin::input(standin::Function::ridge2, t, 100 + r, 25, 10, 5);
@@ -119,7 +122,7 @@ TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
     EXPECT_EQ(ridge.parameters, (std::vector<std::string>{"mu_s", "mu_r"}));
     const Eigen::Vector2d along(1 / std::sqrt(2.0), -1 / std::sqrt(2.0));
     EXPECT_GT(std::fabs(ridge.direction.dot(along)), 0.95) << ridge.direction.transpose();
-    EXPECT_GE(res.log_density(tu), res.summary.hpd95_log_density) << "the truth is in the 95% region";
+    covered += res.log_density(tu) >= res.summary.hpd95_log_density;
     EXPECT_LT(distance_to_curve(ridge.curve_u, tu), 0.05) << "the truth lies on the reported ridge";
     for (const auto& e : res.summary.parameters) EXPECT_NE(e.identification, "identified") << e.name;
     EXPECT_FALSE(ridge.text.empty());
@@ -127,4 +130,5 @@ TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
     for (const auto& w : res.summary.warnings) warned = warned || w.rfind("ridge:", 0) == 0;
     EXPECT_TRUE(warned);
   }
+  EXPECT_GE(covered, 4) << "replicates whose truth lies in the 95% region";
 }

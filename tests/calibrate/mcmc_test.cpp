@@ -129,3 +129,27 @@ TEST(Acquisition, BatchIsDistinctAndWhereThePosteriorIs) {
   }
   EXPECT_LT(a.surrogate_share_after, a.surrogate_share_before);
 }
+
+// Posterior draws that repeat (a chain that rejected its proposals: 6 distinct points, each 400
+// times) and a GP with a large nugget (noisy results): the batch still holds 4 distinct points
+// (before the fix one round proposed the same point three times).
+TEST(Acquisition, RepeatedDrawsAndANuggetStillGiveDistinctPoints) {
+  const Eigen::MatrixXd x = sobol_points(12, 2, 0);
+  ft4dem::Rng noise(5);
+  Eigen::VectorXd y(12);
+  for (int i = 0; i < 12; ++i) y[i] = std::sin(3 * x(i, 0)) + x(i, 1) * x(i, 1) + 0.2 * noise.normal();
+  const GaussianProcess gp = GaussianProcess::fit(x, y, GpOptions{});
+  Measurement m;
+  m.key = "BFE_J";
+  m.sd = 0.01;
+  m.value = gp.predict(Eigen::Vector2d(0.7, 0.3)).mean;
+  const Posterior post(2, {m}, {[&](const Eigen::VectorXd& u) { return gp.predict(u); }}, LikelihoodOptions{});
+  Eigen::MatrixXd draws(2400, 2);
+  for (int i = 0; i < 2400; ++i) draws.row(i) << 0.68 + 0.01 * (i % 6), 0.3 + 0.005 * (i % 6);
+  const AcquisitionResult a = propose_batch({&gp}, post, draws, 4, AcquisitionOptions{});
+  ASSERT_EQ(a.picks.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GT((a.picks[i].u - a.picks[j].u).cwiseAbs().maxCoeff(), 1e-12)
+          << i << " and " << j << ": " << a.picks[i].u.transpose();
+}
