@@ -537,21 +537,24 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
       any = k >= 32 || (near >> k & 1u);
   }
   if (!any) return;
+  // Per-thread scratch, reused: fixed arrays of MAX_WALL_CONTACTS here were zeroed on every
+  // call (1.5 kB; BENCHMARKS.md, "Levers").
   struct Found {
     int wall;
     Vec3 point_body, point, normal;
     double overlap;
   };
-  Found found[MAX_WALL_CONTACTS];
-  int nfound = 0;
+  thread_local std::vector<Found> found;
+  thread_local std::vector<WallSlot> old;
+  thread_local std::vector<MeshContact> mesh_hits;
+  found.clear();
   const Vec3 x = p_.x[i];
   const double r = p_.radius[i];
-  thread_local std::vector<MeshContact> mesh_hits;
   auto push = [&](int w, const Vec3& pb, const Vec3& pw, const Vec3& nw, double ov) {
-    if (nfound == MAX_WALL_CONTACTS)
+    if (found.size() == MAX_WALL_CONTACTS)
       diagnose_particle(i, "touches more than " + std::to_string(MAX_WALL_CONTACTS) +
                                " wall patches at once");
-    found[nfound++] = {w, pb, pw, nw, ov};
+    found.push_back({w, pb, pw, nw, ov});
   };
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall& w = walls_[k];
@@ -581,13 +584,15 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
   }
   WallSlot* slots = &wall_slots_[static_cast<std::size_t>(i) * MAX_WALL_CONTACTS];
   const int nold = wall_slot_count_[i];
+  const int nfound = static_cast<int>(found.size());
   if (nfound == 0) {
     wall_slot_count_[i] = 0;
     return;
   }
   // Match each contact to the nearest old contact with the same wall (history follows a
-  // contact from triangle to triangle of a mesh).
-  WallSlot next[MAX_WALL_CONTACTS];
+  // contact from triangle to triangle of a mesh). The new slots are written in place; the old
+  // ones are read from a copy.
+  old.assign(slots, slots + nold);
   bool taken[MAX_WALL_CONTACTS] = {};
   const double match2 = 0.25 * r * r;
   Vec3 f = p_.f[i], t = p_.t[i];
@@ -596,19 +601,21 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
     int best = -1;
     double best_d2 = match2;
     for (int s = 0; s < nold; ++s) {
-      if (taken[s] || slots[s].wall != fc.wall) continue;
-      const double d2 = norm2(slots[s].point - fc.point_body);
+      if (taken[s] || old[s].wall != fc.wall) continue;
+      const double d2 = norm2(old[s].point - fc.point_body);
       if (d2 < best_d2) {
         best_d2 = d2;
         best = s;
       }
     }
-    WallSlot& ns = next[a];
+    WallSlot& ns = slots[a];
     ns.wall = fc.wall;
     ns.point = fc.point_body;
     if (best >= 0) {
       taken[best] = true;
-      ns.history = slots[best].history;
+      ns.history = old[best].history;
+    } else {
+      ns.history = {};
     }
     const Wall& w = walls_[fc.wall];
     ContactBody wall_body;
@@ -630,7 +637,6 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
     load.torque += cross(fc.point - w.origin, -out.force);
     if (options_.rolling_reaction_on_walls) load.torque -= out.torque;
   }
-  for (int a = 0; a < nfound; ++a) slots[a] = next[a];
   wall_slot_count_[i] = nfound;
   p_.f[i] = f;
   p_.t[i] = t;
