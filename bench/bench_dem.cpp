@@ -21,7 +21,6 @@
 // project does not ship it, so the case is skipped with a message when it is absent).
 // FT4DEM_BENCH_BED=FILE keeps the prepared bed in FILE and reuses it (profiles start faster).
 #include <benchmark/benchmark.h>
-#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -122,8 +121,7 @@ const Simulation& box_bed(long n) {
                           {(i + 0.5) * s + rng.uniform(-0.004, 0.004) * d,
                            (j + 0.5) * s + rng.uniform(-0.004, 0.004) * d, (k + 0.5) * s});
   sim->set_gravity({0, 0, -9.81});
-  sim->set_time_step(sim->rayleigh_time_step(0.1));
-  omp_set_num_threads(2);
+  sim->set_time_step(sim->rayleigh_time_step(0.1));  // settled with the automatic thread count
   BoxBed b;
   b.settle_steps = settle(*sim, 1.0e-3, 6000);
   b.sim = std::move(sim);
@@ -151,7 +149,7 @@ void BM_BoxBed(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const Simulation& bed = box_bed(n);
   Simulation sim = bed;  // the settled bed, copied
-  omp_set_num_threads(threads);
+  sim.set_threads(threads);  // the engine's option: omp_set_num_threads would be overridden
   sim.run(20);  // warm caches and buffers
   const long s0 = sim.step_count();
   const double c0 = process_cpu_s();
@@ -167,6 +165,7 @@ void BM_BoxBed(benchmark::State& state) {
   state.counters["per_core"] =
       benchmark::Counter(steps * np / threads, benchmark::Counter::kIsRate);
   state.counters["pairs_per_particle"] = static_cast<double>(sim.pair_count()) / np;
+  state.counters["threads"] = sim.threads();
 }
 
 void BM_Memory(benchmark::State& state) {
@@ -268,8 +267,7 @@ const Ft4Bed& ft4_bed() {
         ++placed;
       }
   sim->set_gravity({0, 0, -9.81});
-  sim->set_time_step(sim->rayleigh_time_step(0.1));
-  omp_set_num_threads(2);
+  sim->set_time_step(sim->rayleigh_time_step(0.1));  // settled with the automatic thread count
   settle(*sim, 0.005, 150000);
   double top = 0.0;
   for (const Vec3& x : sim->particles().x) top = std::max(top, x.z);
@@ -318,7 +316,9 @@ void BM_Blade(benchmark::State& state) {
   blade.motion.segments.push_back(
       {sim.time(), sim.time() + 10.0, {0, 0, -tip * std::sin(a)}, tip * std::cos(a) / 0.024});
   sim.add_wall(std::move(blade));
-  omp_set_num_threads(threads);
+  // The engine's option: omp_set_num_threads alone is overridden by the automatic thread count
+  // when the simulation initialises (so from 62499a9 to here every row ran on one thread).
+  sim.set_threads(threads);
   sim.run(50);
   const long s0 = sim.step_count();
   const double c0 = process_cpu_s();
@@ -328,6 +328,7 @@ void BM_Blade(benchmark::State& state) {
   state.counters["cpu_per_step"] = cpu / steps;
   state.counters["particles"] = static_cast<double>(sim.particles().size());
   state.counters["triangles"] = static_cast<double>(bed.meshes[kind].size());
+  state.counters["threads"] = sim.threads();
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
   state.counters["time_per_step"] =
       benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

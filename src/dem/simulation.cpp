@@ -55,6 +55,11 @@ void Simulation::choose_threads() {
   omp_set_num_threads(threads_);
 }
 
+void Simulation::set_threads(int threads) {
+  options_.threads = std::max(0, threads);
+  if (initialized_) choose_threads();
+}
+
 int Simulation::add_material(const Material& m) {
   materials_.push_back(m);
   const int old = nmat_;

@@ -45,6 +45,10 @@ class Simulation {
   static constexpr std::size_t PARTICLES_PER_THREAD = 4000;
   /// Threads the force loop uses (set when the simulation is initialised).
   int threads() const { return threads_; }
+  /// Sets SimulationOptions::threads (0 = automatic) of an existing simulation, e.g. a copy of
+  /// a prepared bed; takes effect now if it is initialised, else when it is. Results do not
+  /// depend on it.
+  void set_threads(int threads);
 
   int add_material(const Material& m);
   int material_index(const std::string& name) const;  ///< -1 if unknown
