@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 
+#include "core/memory.hpp"
 #include "core/rng.hpp"
 #include "dem/geometry/mesh_contact.hpp"
 #include "dem/geometry/primitives.hpp"
@@ -225,6 +226,8 @@ Simulation load_scene(const std::string& path, SceneRun& run, int threads) {
     f.require(m >= 0, "material", "\"" + mat + "\" is not a [materials] entry");
     const long count = f.get_int("count");
     f.require(count > 0, "count", "must be > 0");
+    check_particle_memory(static_cast<double>(sim.particles().size()) + static_cast<double>(count),
+                          f.where("count"));
     const double rmin = f.has("radius") ? f.get_double("radius") : f.get_double("radius_min");
     const double rmax = f.has("radius") ? rmin : f.get_double("radius_max");
     f.require(rmin > 0.0 && rmax >= rmin, "radius", "radius (or radius_min <= radius_max) must be > 0 m");

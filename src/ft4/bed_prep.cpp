@@ -119,13 +119,17 @@ void fill_bed(const Ft4Config& c, Simulation& sim, long count) {
 }
 
 long particles_for(const Ft4Config& c) {
-  if (c.count > 0) return c.count;
+  return c.count > 0 ? c.count : static_cast<long>(std::ceil(particle_estimate(c)));
+}
+
+double particle_estimate(const Ft4Config& c) {
+  if (c.count > 0) return static_cast<double>(c.count);
   const double rv = 0.5 * c.vessel_diameter;
   // Mean sphere volume for diameters uniform in [d_min, d_max]: E[d^3] pi / 6.
   const double a = c.diameter_min, b = c.diameter_max;
   const double d3 = a == b ? a * a * a : (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
   const double v = M_PI / 6.0 * d3;
-  return static_cast<long>(std::ceil(M_PI * rv * rv * c.target_height * c.solid_fraction_estimate / v));
+  return M_PI * rv * rv * c.target_height * c.solid_fraction_estimate / v;
 }
 
 double fill_top_for(const Ft4Config& c, long count) {

@@ -13,6 +13,9 @@ namespace ft4dem::ft4 {
 
 /// The number of spheres a prepared bed inserts (bed.count, or enough for bed.target_height).
 long particles_for(const Ft4Config& c);
+/// The same before rounding, as a double (so that an absurd target height gives a count that is
+/// refused for its memory, not one that overflows a long).
+double particle_estimate(const Ft4Config& c);
 
 /// The height the fill's insertion lattice reaches with `count` spheres, m.
 double fill_top_for(const Ft4Config& c, long count);

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/memory.hpp"
 #include "dem/scene.hpp"
+#include "ft4/bed_prep.hpp"
 #include "io/config.hpp"
 
 namespace ft4dem::ft4 {
@@ -99,6 +101,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     c.vessel_material = v->get_string("material", c.vessel_material);
     v->finish();
   }
+  std::string count_where;  // bed.count or bed.target_height, for the memory check
   {
     io::ConfigTable b = root.table("bed");
     c.bed_material = b.get_string("material", c.bed_material);
@@ -115,6 +118,7 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     const bool has_count = b.has("count"), has_height = b.has("target_height");
     b.require(has_count != has_height || (b.has("load") && !(has_count && has_height)), "count",
               "give count or target_height (one of them)");
+    count_where = b.where(has_count ? "count" : "target_height");
     c.count = b.get_int("count", 0);
     if (has_count) b.require(c.count > 0, "count", "must be > 0");
     c.target_height = b.get_double("target_height", 0.0);
@@ -341,6 +345,8 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
     o->finish();
   }
   root.finish();
+  // A bed that needs more memory than the machine has is refused now, before any allocation.
+  if (c.bed_load.empty()) check_particle_memory(particle_estimate(c), count_where);
 
   // Cross-checks: the named materials exist and every pair that touches has an interaction.
   for (const auto& [key, name] : {std::pair{"bed.material", c.bed_material},

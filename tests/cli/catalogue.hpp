@@ -116,6 +116,23 @@ inline std::vector<Case> cases() {
       {"bed_file_foreign", {{"run.toml", run_toml("bed.state")}, {"bed.state", "not a bed\n"}},
        {"run", "{d}/run.toml", "--out", "{d}/out", "--quiet"}, 2,
        {"{d}/bed.state: not an ft4dem bed file", "load it as a CSV particle table"}},
+      {"run_too_many_spheres",
+       {{"run.toml", [] {
+          std::string t = run_toml();
+          t.replace(t.find("count = 420\n"), 12, "count = 1000000000\n");
+          return t;
+        }()}},
+       {"run", "{d}/run.toml", "--out", "{d}/out", "--quiet"}, 2,
+       {"{d}/run.toml:", "bed.count: 1000000000 spheres need about 2.0 TB of memory",
+        "bytes each); this machine has", "available (MemAvailable, /proc/meminfo)"}},
+      {"scene_too_many_spheres",
+       {{"scene.toml", [] {
+          std::string t = ft4test::slurp(std::string(FT4DEM_SOURCE_DIR) + "/examples/scenes/box_fill.toml");
+          t.replace(t.find("count = 300\n"), 12, "count = 1000000000\n");
+          return t;
+        }()}},
+       {"scene", "{d}/scene.toml", "--out", "{d}/out"}, 2,
+       {"{d}/scene.toml:", "fill[0].count: 1000000000 spheres need about 2.0 TB of memory"}},
   };
 }
 
