@@ -13,6 +13,26 @@ option(FT4DEM_WITH_MPI "Build the MPI study runner (Open MPI)" ON)
 option(FT4DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FT4DEM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
+# Checking builds (clang; `make test-sanitize`, `make fuzz`, docs/fuzzing.md):
+# FT4DEM_SANITIZE=address,undefined or thread builds everything at -O1 -g with those sanitizers,
+# undefined behaviour fatal (-fno-sanitize-recover=all). FT4DEM_FUZZ=ON builds the libFuzzer
+# targets of tests/fuzz, the libraries instrumented for coverage, with
+# FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION defined (state files then skip their CRC).
+set(FT4DEM_SANITIZE "" CACHE STRING "Sanitizers of a checking build: address,undefined or thread (clang)")
+option(FT4DEM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies address,undefined)" OFF)
+if(FT4DEM_FUZZ)
+  set(FT4DEM_SANITIZE "address,undefined")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_definitions(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+endif()
+if(FT4DEM_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FT4DEM_SANITIZE/FT4DEM_FUZZ need clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-O1 -g -fno-omit-frame-pointer -fsanitize=${FT4DEM_SANITIZE} -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FT4DEM_SANITIZE})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus REQUIRED)

@@ -88,9 +88,8 @@ void save_checkpoint(const std::string& path, const std::string& hash, const Run
                         f.str());
 }
 
-/// Reads the run part of a checkpoint's payload into `st` and the steps; false when it is from
-/// another configuration. A file of another layout, truncated or corrupt, is an InputError
-/// (state_file.hpp).
+}  // namespace
+
 bool read_checkpoint(std::istream& f, const dem::StateHeader& h0, const std::string& hash,
                      const dem::LawSpec& law, RunState& st, Steps& steps) {
   if (!dem::same_history(h0.law, law)) return false;
@@ -111,6 +110,8 @@ bool read_checkpoint(std::istream& f, const dem::StateHeader& h0, const std::str
   for (auto& s : steps) s->load(f);
   return true;
 }
+
+namespace {
 
 std::string duration_text(double s) {
   char buf[32];
