@@ -14,11 +14,9 @@
 
 namespace ft4dem {
 
-/// Memory a run needs per sphere, in bytes: the engine's arrays (1,450-1,480 B per particle,
-/// `Simulation::memory_bytes()`, BENCHMARKS.md "Engine: box bed, memory") with the pair list of a
-/// dense bed, rounded up; the peak RSS of FT4 runs grows by less per sphere (BENCHMARKS.md,
-/// "Memory per particle of a run").
-inline constexpr double BYTES_PER_PARTICLE = 2000.0;
+/// Memory a run needs per sphere, in bytes: the peak RSS of `ft4dem run` grows by 4.1 kB per
+/// sphere (1,700 to 32,000 spheres; BENCHMARKS.md, "Memory per particle of a run"), plus 10%.
+inline constexpr double BYTES_PER_PARTICLE = 4500.0;
 
 /// The memory available to a new process, in bytes: MemAvailable of /proc/meminfo, else the
 /// free physical pages (sysconf); 0 when neither is known.

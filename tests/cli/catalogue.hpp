@@ -123,7 +123,7 @@ inline std::vector<Case> cases() {
           return t;
         }()}},
        {"run", "{d}/run.toml", "--out", "{d}/out", "--quiet"}, 2,
-       {"{d}/run.toml:", "bed.count: 1000000000 spheres need about 2.0 TB of memory",
+       {"{d}/run.toml:", "bed.count: 1000000000 spheres need about 4.5 TB of memory",
         "bytes each); this machine has", "available (MemAvailable, /proc/meminfo)"}},
       {"scene_too_many_spheres",
        {{"scene.toml", [] {
@@ -132,7 +132,7 @@ inline std::vector<Case> cases() {
           return t;
         }()}},
        {"scene", "{d}/scene.toml", "--out", "{d}/out"}, 2,
-       {"{d}/scene.toml:", "fill[0].count: 1000000000 spheres need about 2.0 TB of memory"}},
+       {"{d}/scene.toml:", "fill[0].count: 1000000000 spheres need about 4.5 TB of memory"}},
   };
 }
 

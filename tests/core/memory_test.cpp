@@ -20,7 +20,7 @@ std::string refusal(double count, double available) {
 
 TEST(Memory, TooManySpheresAreRefusedWithTheEstimateAndWhatIsAvailable) {
   const std::string msg = refusal(1e9, 24e9);
-  EXPECT_EQ(msg, "run.toml:12: bed.count: 1000000000 spheres need about 2.0 TB of memory (2000 "
+  EXPECT_EQ(msg, "run.toml:12: bed.count: 1000000000 spheres need about 4.5 TB of memory (4500 "
                  "bytes each); this machine has 24 GB available (MemAvailable, /proc/meminfo): "
                  "use fewer or larger spheres");
   EXPECT_NE(refusal(1e30, 24e9).find(": 1e+30 spheres need about "), std::string::npos)
@@ -28,9 +28,9 @@ TEST(Memory, TooManySpheresAreRefusedWithTheEstimateAndWhatIsAvailable) {
 }
 
 TEST(Memory, WhatFitsOrAnUnknownMachineIsNotRefused) {
-  EXPECT_EQ(refusal(1e6, 24e9), "");           // 2 GB of 24
-  EXPECT_EQ(refusal(12e6, 24e9), "");          // exactly what is there
-  EXPECT_NE(refusal(12e6 + 1, 24e9), "");
+  EXPECT_EQ(refusal(1e6, 24e9), "");           // 4.5 GB of 24
+  EXPECT_EQ(refusal(4e6, 18e9), "");           // exactly what is there
+  EXPECT_NE(refusal(4e6 + 1, 18e9), "");
   EXPECT_EQ(refusal(1e9, 0.0), "");            // nothing known: not refused
   EXPECT_GT(available_memory_bytes(), 0.0);    // /proc/meminfo on Linux
   EXPECT_EQ(bytes_text(999), "999 B");
