@@ -257,6 +257,9 @@ AnalysisResults analyze(const CsvTable& table, const AnalyzeOptions& o) {
         throw InputError(table.source() + ": no usable run lists design '" + dname + "' in column '" +
                          o.design_column + "'");
     }
+    if (rows.empty())  // e.g. a table whose every run failed: nothing to fit (found by fuzz_csv)
+      throw InputError(table.source() + ": design '" + dname + "' has no usable run (no data "
+                       "row, or every row's " + o.status_column + " is not ok)");
     const Eigen::Index n = static_cast<Eigen::Index>(rows.size());
     Eigen::MatrixXd z(n, static_cast<Eigen::Index>(nf));
     for (Eigen::Index i = 0; i < n; ++i) {

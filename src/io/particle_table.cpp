@@ -109,9 +109,11 @@ ParticleTable parse_particle_table(const std::string& text, const std::string& s
     };
     auto integer = [&](const char* what) {
       double v = 0;
-      if (k >= lines.size() || !to_double(trim(lines[k]), v) || v < 0 || v != std::floor(v))
+      // At most 2^53: every whole number up to it is exact in a double and fits in a long.
+      if (k >= lines.size() || !to_double(trim(lines[k]), v) || v < 0 || v != std::floor(v) ||
+          v > 9007199254740992.0)
         throw InputError(at(std::min(k, lines.size() - 1)) + ": " + what +
-                         " must be a whole number >= 0");
+                         " must be a whole number from 0 to 2^53");
       return static_cast<long>(v);
     };
     expect_item("ITEM: TIMESTEP");
