@@ -471,8 +471,8 @@ void Simulation::compute_forces(bool kick) {
     const double dist = std::sqrt(dist2);
     const double overlap = ri + rj - dist;
     worst = std::max(worst, overlap / std::min(ri, rj));
-    const ContactPoint cp =
-        make_contact(d / dist, overlap, p_.x[i], body(i), body(j), wc, dt);
+    const ContactPoint cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i],
+                                                                 body(i), body(j), wc, dt);
     const ContactOutput out =
         law.apply(pair_params(p_.material[i], p_.material[j]), cp.state, pair_history_[k]);
     pair_force_[k] = out.force;
@@ -627,8 +627,8 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
     wall_body.v = w.velocity_at(fc.point);
     wall_body.w = w.motion.axis * w.angular_velocity;
     wall_body.point = fc.point;
-    const ContactPoint cp =
-        make_contact(fc.normal, fc.overlap, x, body(i), wall_body, options_.wall, dt_);
+    const ContactPoint cp = make_contact_with<Partner::wall>(fc.normal, fc.overlap, x, body(i),
+                                                             wall_body, options_.wall, dt_);
     worst = std::max(worst, fc.overlap / r);
     const ContactOutput out =
         law.apply(pair_params(p_.material[i], w.material), cp.state, ns.history);

@@ -13,7 +13,7 @@ struct CohesionNone {
   static constexpr int history_size = 0;
 
   bool reduces_caps() const { return false; }
-  double apply(const PairParams&, const kernels::ContactState&) const { return 0.0; }
+  FT4DEM_KERNEL double apply(const PairParams&, const kernels::ContactState&) const { return 0.0; }
 };
 
 }  // namespace ft4dem::dem

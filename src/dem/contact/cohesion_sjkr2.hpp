@@ -22,7 +22,7 @@ struct CohesionSjkr2 {
 
   bool reduces_caps() const { return tangential_reduce; }
   /// Signed normal force on i, N (negative: attractive).
-  double apply(const PairParams& p, const kernels::ContactState& c) const {
+  FT4DEM_KERNEL double apply(const PairParams& p, const kernels::ContactState& c) const {
     return kernels::cohesion_sjkr(p, c);
   }
 };

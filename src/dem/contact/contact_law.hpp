@@ -43,8 +43,8 @@ struct ContactLaw {
   Rolling rolling;
   Cohesion cohesion;
 
-  ContactOutput apply(const PairParams& p, const kernels::ContactState& c,
-                      ContactHistory& h) const {
+  FT4DEM_KERNEL ContactOutput apply(const PairParams& p, const kernels::ContactState& c,
+                                    ContactHistory& h) const {
     const kernels::NormalResult n = normal.apply(p, c);
     const double f_coh = cohesion.apply(p, c);
     const double f_normal = n.f_total + f_coh;

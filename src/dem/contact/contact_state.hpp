@@ -8,6 +8,11 @@
 
 #include "core/vec3.hpp"
 
+/// The contact kernels and the contact builder are forced inline into the force loops: left to
+/// its heuristics GCC 12 kept mindlin_tangential out of line (10.9% of BM_Ft4's instructions),
+/// which also kept every ContactState field computed whether the law reads it or not.
+#define FT4DEM_KERNEL [[gnu::always_inline]] inline
+
 namespace ft4dem::dem {
 
 namespace kernels {
@@ -57,7 +62,9 @@ struct WallConventions {
 };
 
 /// x * y / (x + y), or x when y is infinite (a wall).
-inline double harmonic(double x, double y) { return std::isinf(y) ? x : x * y / (x + y); }
+FT4DEM_KERNEL double harmonic(double x, double y) { return std::isinf(y) ? x : x * y / (x + y); }
+/// harmonic() of a finite y (a particle partner), without the test for infinity.
+FT4DEM_KERNEL double harmonic_finite(double x, double y) { return x * y / (x + y); }
 
 /// A contact as the force loop needs it: the models' state and the two lever arms.
 struct ContactPoint {
@@ -66,20 +73,31 @@ struct ContactPoint {
   Vec3 arm_j;  ///< from j's centre (zero for a wall), m
 };
 
-/// Builds the contact of particle i (centre x_i) with partner j.
-inline ContactPoint make_contact(const Vec3& normal, double overlap, const Vec3& x_i,
-                                 const ContactBody& i, const ContactBody& j,
-                                 const WallConventions& wc, double dt) {
-  const bool wall = j.is_wall();
+/// What the partner of a contact is, when the caller knows it (the force loops do).
+enum class Partner { particle, wall };
+
+/// Builds the contact of particle i (centre x_i) with partner j, whose kind is known at
+/// compile time: a particle (finite radius, mass, inertia) or a wall (j.is_wall()).
+template <Partner P>
+FT4DEM_KERNEL ContactPoint make_contact_with(const Vec3& normal, double overlap, const Vec3& x_i,
+                                             const ContactBody& i, const ContactBody& j,
+                                             const WallConventions& wc, double dt) {
+  constexpr bool wall = P == Partner::wall;
   ContactPoint out;
   kernels::ContactState& c = out.state;
   c.normal = normal;
   c.overlap = overlap;
-  c.r_eff = harmonic(i.radius, j.radius);
-  c.m_eff = harmonic(i.mass, j.mass);
-  c.i_eff = harmonic(i.inertia, j.inertia);
-  c.roll_inertia = harmonic(i.mass * i.radius * i.radius,
-                            wall ? INFINITE : j.mass * j.radius * j.radius);
+  if constexpr (wall) {
+    c.r_eff = harmonic(i.radius, j.radius);
+    c.m_eff = harmonic(i.mass, j.mass);
+    c.i_eff = harmonic(i.inertia, j.inertia);
+    c.roll_inertia = i.mass * i.radius * i.radius;  // harmonic(m R^2, INFINITE)
+  } else {
+    c.r_eff = harmonic_finite(i.radius, j.radius);
+    c.m_eff = harmonic_finite(i.mass, j.mass);
+    c.i_eff = harmonic_finite(i.inertia, j.inertia);
+    c.roll_inertia = harmonic_finite(i.mass * i.radius * i.radius, j.mass * j.radius * j.radius);
+  }
   c.cohesion_radius = wall ? wc.cohesion_radius_factor * i.radius : 2.0 * c.r_eff;
   if (wall && wc.lever_arm == WallLeverArm::surface_point) out.arm_i = j.point - x_i;
   else out.arm_i = normal * -(i.radius - 0.5 * overlap);
@@ -90,6 +108,14 @@ inline ContactPoint make_contact(const Vec3& normal, double overlap, const Vec3&
     c.w_rel *= (i.radius - 0.5 * overlap) / (i.radius - overlap);
   c.dt = dt;
   return out;
+}
+
+/// Builds the contact of particle i (centre x_i) with partner j (a wall when j.is_wall()).
+FT4DEM_KERNEL ContactPoint make_contact(const Vec3& normal, double overlap, const Vec3& x_i,
+                                        const ContactBody& i, const ContactBody& j,
+                                        const WallConventions& wc, double dt) {
+  return j.is_wall() ? make_contact_with<Partner::wall>(normal, overlap, x_i, i, j, wc, dt)
+                     : make_contact_with<Partner::particle>(normal, overlap, x_i, i, j, wc, dt);
 }
 
 }  // namespace ft4dem::dem

@@ -25,7 +25,7 @@ struct NormalResult {
 /// F_n = 4/3 Y* sqrt(R* d) d - 2 sqrt(5/6) beta sqrt(S_n m*) v_n, S_n = 2 Y* sqrt(R* d).
 /// Without the clamp the damped force may turn slightly attractive at the end of a contact,
 /// as in LIGGGHTS (rebound ratio = e exactly); `clamp` limits the total at zero.
-inline NormalResult hertz_normal(const PairParams& p, const ContactState& c, bool clamp) {
+FT4DEM_KERNEL NormalResult hertz_normal(const PairParams& p, const ContactState& c, bool clamp) {
   const double sqrt_rd = std::sqrt(c.r_eff * c.overlap);
   const double k_n = 4.0 / 3.0 * p.y_eff * sqrt_rd;
   const double s_n = 2.0 * p.y_eff * sqrt_rd;
@@ -47,8 +47,8 @@ struct TangentialResult {
 /// with damping, capped by mu_s |F_n| (Eq. 2). As LIGGGHTS 3.8: the stored displacement is
 /// projected onto the current tangent plane each step; the cap is tested against the elastic
 /// spring force only; while sliding the spring is truncated to the cap and damping is dropped.
-inline TangentialResult mindlin_tangential(const PairParams& p, const ContactState& c,
-                                           double f_normal, Vec3& shear) {
+FT4DEM_KERNEL TangentialResult mindlin_tangential(const PairParams& p, const ContactState& c,
+                                                  double f_normal, Vec3& shear) {
   const Vec3 v_t = c.v_rel - c.normal * dot(c.v_rel, c.normal);
   shear += v_t * c.dt;
   shear -= c.normal * dot(shear, c.normal);
@@ -75,8 +75,8 @@ inline TangentialResult mindlin_tangential(const PairParams& p, const ContactSta
 /// LIGGGHTS' default): rolling resistance resists rolling, not twisting. The direction is
 /// normalised by the full |w_rel|, as LIGGGHTS does, so the projected torque is smaller than
 /// mu_r k_n delta R* when w_rel has a normal component.
-inline Vec3 rolling_cdt(const PairParams& p, const ContactState& c, double f_elastic,
-                        bool stop_limit, bool torsion_torque) {
+FT4DEM_KERNEL Vec3 rolling_cdt(const PairParams& p, const ContactState& c, double f_elastic,
+                               bool stop_limit, bool torsion_torque) {
   const double w = norm(c.w_rel);
   if (w <= 0.0 || p.mu_r <= 0.0) return {};
   double t = p.mu_r * std::fabs(f_elastic) * c.r_eff;
@@ -92,8 +92,9 @@ inline Vec3 rolling_cdt(const PairParams& p, const ContactState& c, double f_ela
 /// torque is not rotated with the contact frame (as LIGGGHTS). With `dashpot` (epsd), while the
 /// spring is below the cap a viscous torque -eta_r 2 sqrt(1.4 I_r k_r) w is added
 /// (I_r = roll_inertia; eta_r = the pair's rolling_damping). Returns the torque on i, N m.
-inline Vec3 rolling_spring(const PairParams& p, const ContactState& c, double k_r,
-                           double f_normal, bool torsion_torque, bool dashpot, Vec3& spring) {
+FT4DEM_KERNEL Vec3 rolling_spring(const PairParams& p, const ContactState& c, double k_r,
+                                  double f_normal, bool torsion_torque, bool dashpot,
+                                  Vec3& spring) {
   if (p.mu_r <= 0.0) return {};
   const Vec3 w = torsion_torque ? c.w_rel : c.w_rel - c.normal * dot(c.w_rel, c.normal);
   Vec3 torque = spring - w * (k_r * c.dt);
@@ -112,7 +113,7 @@ inline Vec3 rolling_spring(const PairParams& p, const ContactState& c, double k_
 /// Simplified JKR cohesion (Eqs. 4-5, LIGGGHTS `sjkr2`): F = -k A along the normal (attractive),
 /// A = 2 pi delta * cohesion_radius (2R* particle-particle, R particle-wall). Returns the signed
 /// normal force, N (negative = attractive).
-inline double cohesion_sjkr(const PairParams& p, const ContactState& c) {
+FT4DEM_KERNEL double cohesion_sjkr(const PairParams& p, const ContactState& c) {
   return -p.cohesion * 2.0 * M_PI * c.overlap * c.cohesion_radius;
 }
 

@@ -18,7 +18,8 @@ struct NormalHertz {
   /// `limitForce`, off by default).
   bool clamp = false;
 
-  kernels::NormalResult apply(const PairParams& p, const kernels::ContactState& c) const {
+  FT4DEM_KERNEL kernels::NormalResult apply(const PairParams& p,
+                                            const kernels::ContactState& c) const {
     return kernels::hertz_normal(p, c, clamp);
   }
 };

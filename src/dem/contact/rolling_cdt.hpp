@@ -22,8 +22,9 @@ struct RollingCdt {
   /// ([simulation] rolling_torsion_torque; LIGGGHTS `torsionTorque on`, off by default).
   bool torsion_torque = false;
 
-  Vec3 apply(const PairParams& p, const kernels::ContactState& c, const kernels::NormalResult& n,
-             const kernels::TangentialResult&, double, Vec3&) const {
+  FT4DEM_KERNEL Vec3 apply(const PairParams& p, const kernels::ContactState& c,
+                           const kernels::NormalResult& n, const kernels::TangentialResult&, double,
+                           Vec3&) const {
     return kernels::rolling_cdt(p, c, n.f_elastic, stop_limit, torsion_torque);
   }
 };

@@ -17,8 +17,9 @@ struct RollingEpsd {
   /// Use the whole relative rotation, twist included ([simulation] rolling_torsion_torque).
   bool torsion_torque = false;
 
-  Vec3 apply(const PairParams& p, const kernels::ContactState& c, const kernels::NormalResult& n,
-             const kernels::TangentialResult&, double f_cap_normal, Vec3& spring) const {
+  FT4DEM_KERNEL Vec3 apply(const PairParams& p, const kernels::ContactState& c,
+                           const kernels::NormalResult& n, const kernels::TangentialResult&,
+                           double f_cap_normal, Vec3& spring) const {
     const double k_r = 2.25 * n.k_n * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
     return kernels::rolling_spring(p, c, k_r, f_cap_normal, torsion_torque, true, spring);
   }

@@ -17,8 +17,9 @@ struct RollingEpsd2 {
   /// Use the whole relative rotation, twist included ([simulation] rolling_torsion_torque).
   bool torsion_torque = false;
 
-  Vec3 apply(const PairParams& p, const kernels::ContactState& c, const kernels::NormalResult&,
-             const kernels::TangentialResult& t, double f_cap_normal, Vec3& spring) const {
+  FT4DEM_KERNEL Vec3 apply(const PairParams& p, const kernels::ContactState& c,
+                           const kernels::NormalResult&, const kernels::TangentialResult& t,
+                           double f_cap_normal, Vec3& spring) const {
     const double k_r = t.k_t * c.r_eff * c.r_eff;
     return kernels::rolling_spring(p, c, k_r, f_cap_normal, torsion_torque, false, spring);
   }

@@ -12,8 +12,9 @@ struct RollingNone {
   static constexpr std::string_view summary = "no rolling resistance";
   static constexpr int history_size = 0;
 
-  Vec3 apply(const PairParams&, const kernels::ContactState&, const kernels::NormalResult&,
-             const kernels::TangentialResult&, double, Vec3&) const {
+  FT4DEM_KERNEL Vec3 apply(const PairParams&, const kernels::ContactState&,
+                           const kernels::NormalResult&, const kernels::TangentialResult&, double,
+                           Vec3&) const {
     return {};
   }
 };

@@ -17,8 +17,8 @@ struct TangentialMindlin {
   static constexpr int history_size = 3;
 
   /// `f_cap_normal`: the normal force whose magnitude times mu_s caps the spring, N.
-  kernels::TangentialResult apply(const PairParams& p, const kernels::ContactState& c,
-                                  double f_cap_normal, Vec3& shear) const {
+  FT4DEM_KERNEL kernels::TangentialResult apply(const PairParams& p, const kernels::ContactState& c,
+                                                double f_cap_normal, Vec3& shear) const {
     return kernels::mindlin_tangential(p, c, f_cap_normal, shear);
   }
 };
