@@ -866,6 +866,11 @@ void Simulation::load_state(std::istream& is) {
     if (!std::isfinite(p_.x[i].x + p_.x[i].y + p_.x[i].z) ||
         !std::isfinite(x_build[i].x + x_build[i].y + x_build[i].z))
       throw InputError("particle " + std::to_string(i) + " has a position that is not finite");
+    // Outside the domain it would stop the run as a failed simulation at its first neighbour
+    // build: it is a bad file (found by fuzz_state_file).
+    const Vec3 &lo = options_.domain_lo, &hi = options_.domain_hi, &x = p_.x[i];
+    if (!(x.x >= lo.x && x.y >= lo.y && x.z >= lo.z && x.x <= hi.x && x.y <= hi.y && x.z <= hi.z))
+      throw InputError("particle " + std::to_string(i) + " is outside the simulation domain");
     const int c = wall_slot_count_[i];
     if (c < 0 || c > MAX_WALL_CONTACTS)
       throw InputError("particle " + std::to_string(i) + " has " + std::to_string(c) +
