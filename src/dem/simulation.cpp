@@ -303,7 +303,7 @@ void Simulation::rebuild() {
   pair_torque_i_.assign(np, {});
   pair_torque_j_.assign(np, {});
   pair_fn_.assign(np, 0.0);
-  pair_ft_.assign(np, 0.0);
+  pair_ft2_.assign(np, 0.0);
   pair_begin_.assign(n + 1, 0);
   jref_begin_.assign(n + 1, 0);
   for (const Pair& pr : pairs_) {
@@ -465,7 +465,7 @@ void Simulation::compute_forces(bool kick) {
       pair_force_[k] = {};
       pair_torque_i_[k] = {};
       pair_torque_j_[k] = {};
-      pair_fn_[k] = pair_ft_[k] = 0.0;
+      pair_fn_[k] = pair_ft2_[k] = 0.0;
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -479,7 +479,7 @@ void Simulation::compute_forces(bool kick) {
     pair_torque_i_[k] = cross(cp.arm_i, out.force) + out.torque;
     pair_torque_j_[k] = cross(cp.arm_j, -out.force) - out.torque;
     pair_fn_[k] = out.f_normal;
-    pair_ft_[k] = out.f_tangential;
+    pair_ft2_[k] = out.f_tangential2;  // its root is taken in contacts()
   }
 
   // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.
@@ -636,7 +636,7 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
     t += cross(cp.arm_i, out.force) + out.torque;
     ns.overlap = fc.overlap;
     ns.f_normal = out.f_normal;
-    ns.f_tangential = out.f_tangential;
+    ns.f_tangential = out.f_tangential();
     WallLoad& load = loads[fc.wall];
     load.force -= out.force;
     load.torque += cross(fc.point - w.origin, -out.force);
@@ -703,7 +703,7 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t s = b(p_.id) + b(p_.material) + b(p_.radius) + b(p_.mass) + b(p_.inertia) +
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
   s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(pair_torque_j_) +
-       b(pair_fn_) + b(pair_ft_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
+       b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
   s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_);
@@ -724,7 +724,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     const int i = pairs_[k].i, j = pairs_[k].j;
     const double ov = p_.radius[i] + p_.radius[j] - norm(p_.x[i] - p_.x[j]);
     if (ov <= 0.0) continue;
-    out.push_back({i, j, -1, ov, pair_fn_[k], pair_ft_[k]});
+    out.push_back({i, j, -1, ov, pair_fn_[k], std::sqrt(pair_ft2_[k])});
   }
   for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
     for (int s = 0; s < wall_slot_count_[i]; ++s) {

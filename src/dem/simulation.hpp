@@ -177,7 +177,7 @@ class Simulation {
   std::vector<Pair> pairs_;
   std::vector<ContactHistory> pair_history_;
   std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
-  std::vector<double> pair_fn_, pair_ft_;
+  std::vector<double> pair_fn_, pair_ft2_;  // normal force, N; |tangential force|^2, N^2
   std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
   std::vector<int> jref_begin_, jref_;     // pairs with second index j
   std::vector<Vec3> x_at_build_;

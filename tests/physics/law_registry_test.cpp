@@ -291,7 +291,7 @@ TEST(PhysicsLawRegistry, CohesionReducesTheFrictionCapOnlyWithTangentialReduce) 
     const auto hertz = dem::kernels::hertz_normal(p, c, false);
     const double coh = dem::kernels::cohesion_sjkr(p, c);
     const double cap = p.mu_s * std::fabs(reduce ? hertz.f_total + coh : hertz.f_total);
-    EXPECT_NEAR(out.f_tangential, cap, 1e-12 * cap) << reduce;
+    EXPECT_NEAR(out.f_tangential(), cap, 1e-12 * cap) << reduce;
     EXPECT_NEAR(out.f_normal, hertz.f_total + coh, 1e-15);
     EXPECT_LT(coh, -0.05 * hertz.f_total);  // cohesion large enough to tell the two apart
   }

@@ -22,7 +22,10 @@ struct ContactOutput {
   Vec3 force{};               ///< on i, N (acts at the contact point)
   Vec3 torque{};              ///< extra torque on i, N m (rolling resistance; -torque on j)
   double f_normal = 0.0;      ///< signed normal force, N (> 0 repulsive)
-  double f_tangential = 0.0;  ///< |tangential force|, N
+  /// |tangential force|^2, N^2: the force loops store it and take the root only where it is
+  /// shown (sqrt of it is norm(force), bit for bit).
+  double f_tangential2 = 0.0;
+  double f_tangential() const { return std::sqrt(f_tangential2); }  ///< N
 };
 
 template <class Normal, class Tangential, class Rolling, class Cohesion>
@@ -55,7 +58,7 @@ struct ContactLaw {
     out.force = c.normal * f_normal + t.force;
     out.torque = rolling.apply(p, c, n, t, f_cap, h.roll);
     out.f_normal = f_normal;
-    out.f_tangential = norm(t.force);
+    out.f_tangential2 = norm2(t.force);
     return out;
   }
 };
