@@ -4,7 +4,9 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: setup build test demo bench validate clean
+FUZZ_SECONDS ?= 60
+
+.PHONY: setup build test test-sanitize fuzz demo bench validate clean
 
 setup:
 	./scripts/setup
@@ -13,8 +15,19 @@ build: setup
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The normal suite (Release, GCC), then the sanitizer passes (clang; build-asan, build-tsan).
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	$(MAKE) test-sanitize
+
+# AddressSanitizer + UndefinedBehaviorSanitizer on the unit tests, the bad-input catalogue, the
+# fuzz corpus and a killed and resumed run; ThreadSanitizer (with Archer) on the threaded engine.
+test-sanitize: setup
+	JOBS=$(JOBS) ./scripts/sanitize
+
+# Each libFuzzer target of tests/fuzz for FUZZ_SECONDS s (build-fuzz; docs/fuzzing.md).
+fuzz: setup
+	JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) ./scripts/fuzz
 
 demo: build
 	./scripts/demo $(BUILD)
@@ -28,4 +41,4 @@ validate: build
 	./scripts/validate --build $(BUILD) --jobs 2
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-asan build-tsan build-fuzz

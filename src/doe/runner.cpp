@@ -213,9 +213,11 @@ int env_int(const char* name, int fallback) {
   return std::atoi(v);
 }
 
+#ifdef FT4DEM_HAVE_MPI
 constexpr int TAG_REQUEST = 1;  // worker -> 0: a slot is free (payload ignored)
 constexpr int TAG_WORK = 2;     // 0 -> worker: point id, or 0 = no more
 constexpr int TAG_DONE = 3;     // worker -> 0: point id, then result.json text
+#endif
 
 /// The points of a study in this output folder, and where each stands.
 class StudyState {
