@@ -53,6 +53,10 @@ std::vector<PathStep> parse_path(const std::string& path) {
       const std::string num = path.substr(i + 1, close - i - 1);
       for (char c : num)
         if (!std::isdigit(static_cast<unsigned char>(c))) bad();
+      // stol would throw out_of_range past a long; no array of a configuration is that long.
+      if (num.size() > 9)
+        throw InputError("key path \"" + path + "\": index " + num +
+                         " is too large (an array index of at most 9 digits)");
       steps.push_back({"", std::stol(num)});
       i = close + 1;
     }
