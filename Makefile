@@ -36,8 +36,10 @@ bench: build
 	./scripts/bench $(BUILD)
 
 # ft4dem against LIGGGHTS 3.8 on the identical FT4 deck (needs ../shared beside the checkout):
-# 11 runs, 2 at a time; writes VALIDATION.md.
-validate: build
+# 11 runs, 2 at a time; writes VALIDATION.md. Builds only the ft4dem binary.
+validate: setup
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target ft4dem
 	./scripts/validate --build $(BUILD) --jobs 2
 
 clean:
