@@ -6,7 +6,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: setup build test test-sanitize fuzz demo bench validate clean
+.PHONY: setup build test test-sanitize fuzz fuzz-seeds demo bench validate clean
 
 setup:
 	./scripts/setup
@@ -29,6 +29,13 @@ test-sanitize: setup
 fuzz: setup
 	JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) ./scripts/fuzz
 
+# Rewrites the state_file fuzz target's seeds in the current state-file layout (after every
+# change of STATE_LAYOUT_VERSION; CTest FuzzSeeds.state_file says when).
+fuzz-seeds: setup
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target fuzz_state_seeds
+	$(BUILD)/tests/fuzz/fuzz_state_seeds --write tests/fuzz/corpus/state_file
+
 demo: build
 	./scripts/demo $(BUILD)
 
@@ -36,11 +43,12 @@ bench: build
 	./scripts/bench $(BUILD)
 
 # ft4dem against LIGGGHTS 3.8 on the identical FT4 deck (needs ../shared beside the checkout):
-# 11 runs, 2 at a time; writes VALIDATION.md. Builds only the ft4dem binary.
+# 11 runs and the chaotic floor's run, 2 at a time; writes VALIDATION.md. Builds only the
+# ft4dem binary.
 validate: setup
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS) --target ft4dem
-	./scripts/validate --build $(BUILD) --jobs 2
+	./scripts/validate --build $(BUILD) --jobs 2 --floor
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan build-fuzz

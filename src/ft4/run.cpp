@@ -382,7 +382,7 @@ RunSummary run_ft4(const Ft4Config& c, const std::string& out_dir, const RunOpti
                         energy_gradient_csv(energy_gradient(trace_path, gradient_bin), gradient_bin));
   io::write_file_atomic((fs::path(out_dir) / "summary.json").string(), summary_json(c, hash, out));
   std::error_code ec;
-  fs::remove(ckpt_path, ec);
+  if (!options.keep_checkpoint) fs::remove(ckpt_path, ec);
   return out;
 }
 

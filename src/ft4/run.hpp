@@ -18,6 +18,8 @@ struct RunOptions {
   int threads = 0;        ///< OpenMP threads, 0 = automatic (see dem::SimulationOptions)
   bool progress = true;   ///< progress bar with ETA on stderr
   bool resume = true;     ///< continue from DIR/checkpoint.bin when it matches the configuration
+  bool keep_checkpoint = false;  ///< leave the finished run's last checkpoint in DIR (the
+                                 ///< fuzz seeds, tests/fuzz/write_state_seeds.cpp)
 };
 
 /// The steps of a configuration, in order: the settling when the run prepares its bed, then one

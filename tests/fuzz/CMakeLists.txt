@@ -20,3 +20,11 @@ foreach(t ${FT4DEM_FUZZ_TARGETS})
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()
+
+# The state_file seeds are of the current state-file layout (write_state_seeds.cpp; `make
+# fuzz-seeds` rewrites them).
+add_executable(fuzz_state_seeds write_state_seeds.cpp)
+target_link_libraries(fuzz_state_seeds PRIVATE ft4dem_ft4 ft4dem_warnings)
+add_test(NAME FuzzSeeds.state_file
+         COMMAND fuzz_state_seeds --check ${CMAKE_CURRENT_SOURCE_DIR}/corpus/state_file)
+set_tests_properties(FuzzSeeds.state_file PROPERTIES LABELS fuzz TIMEOUT 300)
