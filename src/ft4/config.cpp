@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/memory.hpp"
+#include "core/trace_phase.hpp"
 #include "dem/scene.hpp"
 #include "ft4/bed_prep.hpp"
 #include "io/config.hpp"
@@ -203,6 +204,9 @@ Ft4Config read_ft4_config(const toml::table& doc, const std::string& path) {
                                           "\" generates its stages: give one or the other");
         Stage st;
         st.name = s.get_string("name");
+        s.require(is_traverse_phase(st.name), "name",
+                  "must not begin with piston_, preshear_ or shear_ (the trace's phases of the "
+                  "piston and the shear head)");
         const std::string dir = s.get_choice("direction", {"down", "up"}, "down");
         st.direction = dir == "down" ? -1 : 1;
         st.helix_angle_deg = s.get_double("helix_angle_deg");

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/trace_phase.hpp"
 
 namespace ft4dem::ft4 {
 
@@ -41,8 +42,7 @@ std::vector<Row> read_rows(const std::string& path) {
     try {
       if (k != 6) throw std::invalid_argument("columns");
       // The piston's and the shear head's phases are no traverse: no gradient.
-      if (cell[1].rfind("piston_", 0) != 0 && cell[1].rfind("preshear_", 0) != 0 &&
-          cell[1].rfind("shear_", 0) != 0)
+      if (is_traverse_phase(cell[1]))
         rows.push_back({cell[1], std::stod(cell[2]), std::stod(cell[5])});
     } catch (const std::exception&) {
       throw InputError(path + ":" + std::to_string(n) + ": expected 6 columns t,phase,blade_height,"

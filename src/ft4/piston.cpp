@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ostream>
 
+#include "core/trace_phase.hpp"
 #include "dem/geometry/stl.hpp"
 #include "ft4/state_io.hpp"
 
@@ -68,8 +69,8 @@ PistonStep::PistonStep(const Ft4Config& c, int index, std::shared_ptr<const Pist
 
 std::string PistonStep::name() const {
   char s[48];
-  std::snprintf(s, sizeof s, "piston_%gPa", set_stress());
-  return s;
+  std::snprintf(s, sizeof s, "%gPa", set_stress());
+  return std::string(kPistonPhase) + s;
 }
 
 double PistonStep::planned_time() const { return config_.compression.hold_time_max; }

@@ -7,6 +7,7 @@
 
 #include <boost/math/distributions/students_t.hpp>
 
+#include "core/trace_phase.hpp"
 #include "dem/geometry/stl.hpp"
 #include "ft4/piston.hpp"
 #include "ft4/state_io.hpp"
@@ -92,12 +93,11 @@ ShearStep::ShearStep(const Ft4Config& c, int index, Kind kind, double stress,
     : config_(c), index_(index), kind_(kind), stress_set_(stress), group_(std::move(group)) {}
 
 std::string ShearStep::name() const {
-  char s[64];
+  char s[48];
   if (kind_ == Kind::preshear && stress_set_ == config_.shear.preshear_stress)
-    std::snprintf(s, sizeof s, "preshear_%d", index_ + 1);
-  else
-    std::snprintf(s, sizeof s, "shear_%gPa", stress_set_);
-  return s;
+    return std::string(kPreshearPhase) + std::to_string(index_ + 1);
+  std::snprintf(s, sizeof s, "%gPa", stress_set_);
+  return std::string(kShearPhase) + s;
 }
 
 double ShearStep::planned_time() const {

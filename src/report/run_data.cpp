@@ -6,6 +6,7 @@
 
 #include "analysis/csv_table.hpp"
 #include "core/error.hpp"
+#include "core/trace_phase.hpp"
 
 namespace ft4dem::report {
 namespace fs = std::filesystem;
@@ -17,9 +18,7 @@ Trace read_trace(const std::string& path) {
   Trace tr;
   for (std::size_t r = 0; r < table.rows(); ++r) {
     // The piston's and the shear head's rows are no blade trace (the report shows them apart).
-    const std::string& ph = table.cell(r, cp);
-    if (ph.rfind("piston_", 0) == 0 || ph.rfind("preshear_", 0) == 0 || ph.rfind("shear_", 0) == 0)
-      continue;
+    if (!is_traverse_phase(table.cell(r, cp))) continue;
     tr.t.push_back(table.number(r, ct));
     tr.phase.push_back(table.cell(r, cp));
     tr.blade_height.push_back(table.number(r, ch));

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/trace_phase.hpp"
 #include "ft4/config.hpp"
 #include "ft4/energy_gradient.hpp"
 #include "ft4/indices.hpp"
@@ -100,6 +101,16 @@ TEST(Ft4Programme, ShortenedMethodAndItsBadInput) {
   m = error("method = \"stability_vfr\"\n[[protocol.stages]]\nname = \"a\"\nhelix_angle_deg = 5.0\n"
             "duration = 1.0");
   EXPECT_NE(m.find("one or the other"), std::string::npos) << m;
+  // A stage named like the piston's or the shear head's phases would vanish from the energy
+  // gradient and the report (core/trace_phase.hpp): refused.
+  for (const char* name : {"piston_fast", "preshear_a", "shear_1"}) {
+    m = error(std::string("[[protocol.stages]]\nname = \"") + name +
+              "\"\nhelix_angle_deg = 5.0\nduration = 1.0");
+    EXPECT_NE(m.find("protocol.stages[0].name"), std::string::npos) << m;
+    EXPECT_NE(m.find("must not begin with piston_, preshear_ or shear_"), std::string::npos) << m;
+  }
+  EXPECT_TRUE(ft4dem::is_traverse_phase("shearing_down"));
+  EXPECT_FALSE(ft4dem::is_traverse_phase("shear_3000Pa"));
 }
 
 TEST(Ft4Programme, IndicesFollowTheirDefinitions) {
