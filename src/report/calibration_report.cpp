@@ -90,6 +90,23 @@ std::string set_log(const Parameter& p, const char* axis) {
   return std::string(p.log ? "set logscale " : "unset logscale ") + axis + "\n";
 }
 
+/// Tic marks of a parameter's axis in a small panel (corner, convergence): about four on a
+/// linear range, at steps of 1, 2 or 5 x 10^k, so that the labels do not run into each other; on
+/// a log range gnuplot's own, one per decade.
+std::string set_tics(const Parameter& p, const char* axis) {
+  const std::string a(axis);
+  if (p.log || !(p.high > p.low)) return "set " + a + "tics autofreq\n";
+  const double raw = (p.high - p.low) / 4.0;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * mag;
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  return "set " + a + "tics " + num(step) + "\n";
+}
+
 /// The posterior's corner plot: each parameter's marginal histogram on the diagonal, each pair's
 /// draws below it, with the simulations (open circles) and the best estimate (cross).
 Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, const json& sims, const json& map) {
@@ -127,9 +144,11 @@ Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, cons
         continue;
       }
       s << "unset xlabel\nunset ylabel\nunset logscale\n";
-      // A column shares its x axis: its tic labels and name only under the bottom row.
+      // A column shares its x axis: its tic labels and name only under the bottom row; a row
+      // its y axis: tic labels only in the first column.
       s << "set xlabel " << (r + 1 == d ? quoted(ps[c].axis()) : "''") << "\n"
-        << "set format x " << (r + 1 == d ? "'% h'" : "''") << "\n";
+        << "set format x " << (r + 1 == d ? "'% h'" : "''") << "\n"
+        << "set format y " << (c == 0 ? "'% h'" : "''") << "\n" << set_tics(ps[c], "x");
       if (c == r) {
         // Histogram in the prior's scale (log10 bins for a log parameter).
         const int bins = 30;
@@ -153,13 +172,14 @@ Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, cons
         }
         const std::string file = "hist" + std::to_string(r) + ".dat";
         f.data[file] = h.str();
-        s << set_log(p, "x") << "set xrange " << p.range() << "\nset yrange [0:*]\nset ylabel "
+        s << set_log(p, "x") << "set ytics autofreq\nset xrange " << p.range()
+          << "\nset yrange [0:*]\nset ylabel "
           << (c == 0 ? "'share of draws'" : "''") << "\n"
           << "set style fill solid 0.5 border lc rgb '#0072B2'\n"
           << "plot '" << file << "' using (($1+$2)/2):3:($1):($2):(0):3 with boxxyerror lc rgb '#0072B2', "
           << "'best.dat' using " << r + 1 << ":(0) with points pt 2 ps 1.6 lw 2 lc rgb '#D55E00'\n";
       } else {
-        s << set_log(ps[c], "x") << set_log(ps[r], "y") << "set xrange " << ps[c].range() << "\nset yrange "
+        s << set_log(ps[c], "x") << set_log(ps[r], "y") << set_tics(ps[r], "y") << "set xrange " << ps[c].range() << "\nset yrange "
           << ps[r].range() << "\n"
           << "set ylabel " << (c == 0 ? quoted(ps[r].axis()) : "''") << "\n"
           << "plot 'draws.dat' using " << c + 1 << ":" << r + 1 << " with dots lc rgb '#0072B2', "
@@ -198,7 +218,7 @@ Figure convergence_figure(const std::vector<Parameter>& ps, const json& rounds) 
     }
     const std::string file = "conv" + std::to_string(j) + ".dat";
     f.data[file] = dat.str();
-    s << "unset logscale\n" << set_log(ps[j], "y") << "set yrange " << ps[j].range() << "\n"
+    s << "unset logscale\n" << set_log(ps[j], "y") << set_tics(ps[j], "y") << "set yrange " << ps[j].range() << "\n"
       << "set xrange [" << num(nmin - 1) << ":" << num(nmax + 1) << "]\n"
       << "set ylabel " << quoted(ps[j].axis()) << "\n"
       << "set xlabel " << (j + 1 == d ? "'simulations used'" : "''") << "\n"
