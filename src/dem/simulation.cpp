@@ -860,17 +860,23 @@ void Simulation::load_state(std::istream& is) {
       throw InputError("particle " + std::to_string(i) + " has material index " +
                        std::to_string(p_.material[i]) + "; the configuration has " +
                        std::to_string(materials_.size()) + " materials");
-    if (!(p_.radius[i] > 0.0) || !(p_.mass[i] > 0.0) || !(p_.inertia[i] > 0.0))
+    if (!(p_.radius[i] > 0.0) || !(p_.mass[i] > 0.0) || !(p_.inertia[i] > 0.0) ||
+        !std::isfinite(p_.radius[i] + p_.mass[i] + p_.inertia[i]))
       throw InputError("particle " + std::to_string(i) + " has a radius, mass or inertia that "
-                       "is not positive");
+                       "is not positive and finite");
     if (!std::isfinite(p_.x[i].x + p_.x[i].y + p_.x[i].z) ||
         !std::isfinite(x_build[i].x + x_build[i].y + x_build[i].z))
       throw InputError("particle " + std::to_string(i) + " has a position that is not finite");
     // Outside the domain it would stop the run as a failed simulation at its first neighbour
     // build: it is a bad file (found by fuzz_state_file).
-    const Vec3 &lo = options_.domain_lo, &hi = options_.domain_hi, &x = p_.x[i];
-    if (!(x.x >= lo.x && x.y >= lo.y && x.z >= lo.z && x.x <= hi.x && x.y <= hi.y && x.z <= hi.z))
-      throw InputError("particle " + std::to_string(i) + " is outside the simulation domain");
+    // So is its position at the last neighbour build, from which the list is rebuilt below.
+    const Vec3 &lo = options_.domain_lo, &hi = options_.domain_hi;
+    for (const Vec3* x : {&p_.x[i], &x_build[i]})
+      if (!(x->x >= lo.x && x->y >= lo.y && x->z >= lo.z && x->x <= hi.x && x->y <= hi.y &&
+            x->z <= hi.z))
+        throw InputError("particle " + std::to_string(i) + (x == &p_.x[i] ? " is" : " was") +
+                         " outside the simulation domain" +
+                         (x == &p_.x[i] ? "" : " at the last neighbour build"));
     const int c = wall_slot_count_[i];
     if (c < 0 || c > MAX_WALL_CONTACTS)
       throw InputError("particle " + std::to_string(i) + " has " + std::to_string(c) +

@@ -3,6 +3,8 @@
 // load on a rotating mesh body equals the reaction of the particle forces.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/rng.hpp"
 #include "dem/geometry/mesh_grid.hpp"
 #include "dem/neighbor/pair_list.hpp"
@@ -37,6 +39,18 @@ TEST(PhysicsNeighbor, CellGridEqualsBruteForce) {
     EXPECT_GT(brute.size(), static_cast<std::size_t>(n / 10)) << "seed " << seed;
     EXPECT_TRUE(cell == brute) << "seed " << seed << ": " << cell.size() << " vs " << brute.size();
   }
+}
+
+// A position far outside the grid (1e173 m, as a corrupt state file gave one) or NaN falls in
+// an edge cell and is reported as outside, instead of an undefined float-to-int conversion.
+TEST(PhysicsNeighbor, CellGridClampsPositionsFarOutsideOrNaN) {
+  dem::CellGrid grid;
+  const std::vector<Vec3> x = {{0.5, 0.5, 0.5}, {1.41e173, -1e300, 0.5}, {NAN, 0.5, 0.5}};
+  EXPECT_EQ(grid.build({0, 0, 0}, {1, 1, 1}, 0.25, x), 1);
+  EXPECT_EQ(grid.cell_of({1.41e173, 0.5, 0.5}), grid.cell_of({0.99, 0.5, 0.5}));
+  EXPECT_EQ(grid.cell_of({-1e300, -1e300, -1e300}), 0);
+  EXPECT_EQ(grid.cell_of({NAN, NAN, NAN}), 0);
+  EXPECT_EQ(grid.cell_of({0.3, 0.6, 0.9}), (3 * 4 + 2) * 4 + 1);
 }
 
 using test::flat_grid;

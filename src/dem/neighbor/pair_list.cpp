@@ -5,10 +5,22 @@
 
 namespace ft4dem::dem {
 
+namespace {
+
+/// The cell index 0..n-1 of a coordinate `u` in cell widths from the grid's low corner, clamped
+/// before it is converted (a position far outside the grid, or NaN, has no int: found by
+/// fuzz_state_file); the same index as clamping the converted value wherever that is defined.
+int clamped_cell(double u, int n) {
+  if (!(u > 0.0)) return 0;
+  return u < n - 1 ? static_cast<int>(u) : n - 1;
+}
+
+}  // namespace
+
 int CellGrid::cell_of(const Vec3& p) const {
-  const int cx = std::clamp(static_cast<int>((p.x - lo_.x) / cell_), 0, nx_ - 1);
-  const int cy = std::clamp(static_cast<int>((p.y - lo_.y) / cell_), 0, ny_ - 1);
-  const int cz = std::clamp(static_cast<int>((p.z - lo_.z) / cell_), 0, nz_ - 1);
+  const int cx = clamped_cell((p.x - lo_.x) / cell_, nx_);
+  const int cy = clamped_cell((p.y - lo_.y) / cell_, ny_);
+  const int cz = clamped_cell((p.z - lo_.z) / cell_, nz_);
   return (cz * ny_ + cy) * nx_ + cx;
 }
 
