@@ -692,6 +692,13 @@ CalibrationResult run_calibration(const CalibrationInput& in, Simulator& sim, co
   res.finished = true;
   res.points = reused;
   res.points.insert(res.points.end(), own.begin(), own.end());
+  if (!in.truth.empty()) {
+    res.truth.given = true;
+    res.truth.u = in.space.to_unit(in.truth);
+    res.truth.log_density = res.log_density(res.truth.u);
+    res.truth.in_hpd95 = res.truth.log_density >= res.summary.hpd95_log_density;
+    if (res.summary.ridge.found) res.truth.ridge_distance_u = distance_to_polyline(res.summary.ridge.curve_u, res.truth.u);
+  }
   if (opt.surrogate == SurrogateKind::gp && opt.compare_eq14) {
     const auto data = usable(reused, own);
     if (static_cast<int>(data.size()) > 1 + d + d * (d - 1) / 2 + 1) {
@@ -795,6 +802,15 @@ nlohmann::ordered_json to_json(const CalibrationInput& in, const CalibrationResu
   for (std::size_t q = 0; q < r.surrogates.size(); ++q)
     j["surrogates"].push_back(surrogate_json(r.surrogates[q], in.measurements[q]));
   j["posterior"] = summary_json(r.summary, in.space);
+  if (r.truth.given) {
+    json t;
+    t["values"] = in.truth;
+    t["u"] = std::vector<double>(r.truth.u.data(), r.truth.u.data() + r.truth.u.size());
+    t["log_density"] = r.truth.log_density;
+    t["in_hpd95"] = r.truth.in_hpd95;
+    t["ridge_distance_u"] = r.truth.ridge_distance_u >= 0 ? json(r.truth.ridge_distance_u) : json(nullptr);
+    j["posterior"]["truth"] = t;
+  }
   // The draws, thinned to at most 4000, with their log density (unit cube and natural units).
   json draws = json::array();
   const Eigen::MatrixXd pooled = r.draws.pooled();
@@ -844,6 +860,20 @@ nlohmann::ordered_json to_json(const CalibrationInput& in, const CalibrationResu
   return j;
 }
 
+std::string truth_text(const CalibrationInput& in, const CalibrationResult& r) {
+  if (!r.truth.given) return "";
+  std::ostringstream os;
+  os << "the truth given in [truth] (";
+  for (std::size_t j = 0; j < in.truth.size(); ++j)
+    os << (j ? ", " : "") << in.space.factors()[j].name << " = " << fmt(in.truth[j]);
+  os << ") lies " << (r.truth.in_hpd95 ? "INSIDE" : "OUTSIDE") << " the 95% region (log density "
+     << fmt(r.truth.log_density) << ", the region's threshold " << fmt(r.summary.hpd95_log_density) << ")";
+  if (r.truth.ridge_distance_u >= 0)
+    os << "; its distance from the ridge's centre line is " << fmt(r.truth.ridge_distance_u, 3)
+       << " (unit cube: 1 = the box's side)";
+  return os.str();
+}
+
 std::string summary_text(const CalibrationInput& in, const CalibrationResult& r) {
   std::ostringstream os;
   const auto& s = r.summary;
@@ -890,6 +920,7 @@ std::string summary_text(const CalibrationInput& in, const CalibrationResult& r)
        << fmt(s.misfit.z_measurement[q], 3) << " sd)";
   os << "\n";
   for (const auto& w : s.warnings) os << "  NOTE: " << w << "\n";
+  if (r.truth.given) os << "  " << truth_text(in, r) << "\n";
   if (r.has_eq14) {
     os << "Eq. 14 surrogate on the same runs, for comparison:\n";
     for (const auto& e : r.eq14_summary.parameters)

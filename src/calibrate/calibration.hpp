@@ -111,6 +111,15 @@ struct RoundRecord {
   double surrogate_share_before = 0, surrogate_share_after = 0;  ///< of the batch proposed after it
 };
 
+/// Where the known parameter values of [truth] lie in the final posterior.
+struct TruthCheck {
+  bool given = false;
+  Eigen::VectorXd u;               ///< unit cube
+  double log_density = 0;          ///< the final posterior's, at the truth
+  bool in_hpd95 = false;           ///< log_density >= the 95% region's threshold
+  double ridge_distance_u = -1;    ///< from the ridge's centre line (unit cube); -1 without a ridge
+};
+
 struct CalibrationResult {
   std::vector<SimPoint> points;  ///< reused first, then own in id order
   std::vector<std::string> reuse_notes;
@@ -122,6 +131,7 @@ struct CalibrationResult {
   ChainDraws draws;
   /// The final posterior's log density on the unit cube (for checks such as in_hpd95).
   std::function<double(const Eigen::VectorXd&)> log_density;
+  TruthCheck truth;  ///< with [truth] in the input
   std::string stop_reason;
   bool finished = false;   ///< false: points prepared but not run (plan mode)
   bool has_eq14 = false;
@@ -146,6 +156,9 @@ nlohmann::ordered_json to_json(const CalibrationInput& input, const CalibrationR
 
 /// The text the command prints: estimates, intervals, identification, ridge, warnings.
 std::string summary_text(const CalibrationInput& input, const CalibrationResult& result);
+
+/// One line on where the [truth] lies in the final posterior (empty without [truth]).
+std::string truth_text(const CalibrationInput& input, const CalibrationResult& result);
 
 /// The base configuration with the parameters set to `natural` (a run configuration).
 std::string run_configuration(const CalibrationInput& input, const std::vector<double>& natural,

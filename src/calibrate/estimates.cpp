@@ -76,6 +76,19 @@ bool in_hpd95(const Posterior& posterior, const PosteriorSummary& summary, const
   return posterior.log_density(u) >= summary.hpd95_log_density;
 }
 
+double distance_to_polyline(const std::vector<Eigen::VectorXd>& line, const Eigen::VectorXd& p) {
+  if (line.size() == 1) return (line[0] - p).norm();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Eigen::VectorXd& a = line[i];
+    const Eigen::VectorXd& b = line[i + 1];
+    const double len2 = (b - a).squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * (b - a) - p).norm());
+  }
+  return best;
+}
+
 PosteriorSummary summarise(const Posterior& posterior, const ChainDraws& draws,
                            const ParameterSpace& space, const McmcOptions& mcmc) {
   PosteriorSummary s;

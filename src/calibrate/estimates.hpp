@@ -75,6 +75,10 @@ PosteriorSummary summarise(const Posterior& posterior, const ChainDraws& draws,
 /// Whether a point of the unit cube lies in the 95% highest-posterior-density region.
 bool in_hpd95(const Posterior& posterior, const PosteriorSummary& summary, const Eigen::VectorXd& u);
 
+/// Distance from a point to a polyline (such as a ridge's centre line), both in the unit cube;
+/// to its one point when it has one; infinity when it is empty.
+double distance_to_polyline(const std::vector<Eigen::VectorXd>& line, const Eigen::VectorXd& p);
+
 /// The 95% width of the prior's projection on a unit direction (Sobol estimate).
 double prior_width_along(const Eigen::VectorXd& v);
 

@@ -203,6 +203,17 @@ CalibrationInput read_calibration(const std::string& path) {
     st->require(in.stop.rounds >= 1 && in.stop.rounds <= 100, "rounds", "1 to 100 rounds in a row");
     st->finish();
   }
+  auto tr = root.optional_table("truth");
+  if (tr) {
+    for (const auto& f : in.space.factors()) {
+      const double v = tr->get_double(f.name);
+      tr->require(v >= f.low && v <= f.high, f.name,
+                  doe::number_text(v) + " is outside the box of parameter " + f.name + ": its known value lies in [" +
+                      doe::number_text(f.low) + ", " + doe::number_text(f.high) + "]");
+      in.truth.push_back(v);
+    }
+    tr->finish();
+  }
   root.finish();
 
   if (!fs::exists(in.base))
@@ -214,6 +225,7 @@ CalibrationInput read_calibration(const std::string& path) {
   in.simulation_hash = fnv1a(sim);
   toml::table plan = root_table;
   if (auto* bt = plan["budget"].as_table()) bt->erase("total");
+  plan.erase("truth");  // a check of the result: it changes no round
   std::ostringstream os;
   os << plan;
   in.plan_hash = fnv1a(os.str());

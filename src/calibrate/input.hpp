@@ -59,6 +59,11 @@ struct CalibrationInput {
   double correlation_value = 0;  ///< with CorrelationMode::fixed
   McmcOptions mcmc;
   StopRule stop;
+  /// [truth]: known values of the parameters (natural units, in the parameters' order) when the
+  /// measurements are themselves a simulation at them (a check of the calibration): the result
+  /// says whether they lie in the 95% region and how far from a ridge's centre line. Empty when
+  /// not given; it changes nothing that is run or fitted.
+  std::vector<double> truth;
   /// Hash of what the simulations depend on (base file, parameter keys, seeds): a folder
   /// calibrated with another is refused.
   std::uint64_t simulation_hash = 0;

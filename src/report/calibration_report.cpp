@@ -108,8 +108,10 @@ std::string set_tics(const Parameter& p, const char* axis) {
 }
 
 /// The posterior's corner plot: each parameter's marginal histogram on the diagonal, each pair's
-/// draws below it, with the simulations (open circles) and the best estimate (cross).
-Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, const json& sims, const json& map) {
+/// draws below it, with the simulations (open circles), the best estimate (cross) and, when the
+/// calibration was given one, the known truth (green diamond).
+Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, const json& sims, const json& map,
+                     const json& truth) {
   const std::size_t d = ps.size();
   Figure f;
   f.id = "calibration-corner";
@@ -137,6 +139,12 @@ Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, cons
   std::ostringstream best;
   for (std::size_t j = 0; j < d; ++j) best << (j ? " " : "") << num(at(map, j));
   f.data["best.dat"] = best.str() + "\n";
+  const bool has_truth = truth.is_array() && truth.size() == d;
+  if (has_truth) {
+    std::ostringstream t;
+    for (std::size_t j = 0; j < d; ++j) t << (j ? " " : "") << num(at(truth, j));
+    f.data["truth.dat"] = t.str() + "\n";
+  }
   for (std::size_t r = 0; r < d; ++r)
     for (std::size_t c = 0; c < d; ++c) {
       if (c > r) {
@@ -177,14 +185,21 @@ Figure corner_figure(const std::vector<Parameter>& ps, const json& samples, cons
           << (c == 0 ? "'share of draws'" : "''") << "\n"
           << "set style fill solid 0.5 border lc rgb '#0072B2'\n"
           << "plot '" << file << "' using (($1+$2)/2):3:($1):($2):(0):3 with boxxyerror lc rgb '#0072B2', "
-          << "'best.dat' using " << r + 1 << ":(0) with points pt 2 ps 1.6 lw 2 lc rgb '#D55E00'\n";
+          << "'best.dat' using " << r + 1 << ":(0) with points pt 2 ps 1.6 lw 2 lc rgb '#D55E00'"
+          << (has_truth ? ", 'truth.dat' using " + std::to_string(r + 1) + ":(0) with points pt 12 ps 1.8 lw 2 lc rgb '#009E73'"
+                        : std::string())
+          << "\n";
       } else {
         s << set_log(ps[c], "x") << set_log(ps[r], "y") << set_tics(ps[r], "y") << "set xrange " << ps[c].range() << "\nset yrange "
           << ps[r].range() << "\n"
           << "set ylabel " << (c == 0 ? quoted(ps[r].axis()) : "''") << "\n"
           << "plot 'draws.dat' using " << c + 1 << ":" << r + 1 << " with dots lc rgb '#0072B2', "
           << "'runs.dat' using " << c + 1 << ":" << r + 1 << " with points pt 6 ps 0.8 lc rgb '#000000', "
-          << "'best.dat' using " << c + 1 << ":" << r + 1 << " with points pt 2 ps 1.6 lw 2 lc rgb '#D55E00'\n";
+          << "'best.dat' using " << c + 1 << ":" << r + 1 << " with points pt 2 ps 1.6 lw 2 lc rgb '#D55E00'"
+          << (has_truth ? ", 'truth.dat' using " + std::to_string(c + 1) + ":" + std::to_string(r + 1) +
+                              " with points pt 12 ps 1.8 lw 2 lc rgb '#009E73'"
+                        : std::string())
+          << "\n";
       }
     }
   s << "unset multiplot\n";
@@ -382,6 +397,22 @@ ReportOutcome calibration_report(const std::string& dir, const std::string& out_
     page.callout("note", "<strong>A ridge:</strong> " + escape(text(ridge, "text")) +
                              " The best estimate is one point on it; the corner plot shows the ridge and "
                              "<code>ridge_*.toml</code> in the folder are run configurations along it.");
+  const json& truth = object(post, "truth");
+  if (!truth.empty()) {
+    const json& tv = array(truth, "values");
+    std::string where;
+    for (std::size_t j = 0; j < ps.size() && j < tv.size(); ++j)
+      where += (j ? ", " : "") + escape(ps[j].name) + " = " + g(at(tv, j));
+    const bool inside = text(truth, "in_hpd95") == "true";
+    std::string line = std::string("<strong>The truth</strong> given in the calibration file (") + where + ") lies <strong>" +
+                       (inside ? "inside" : "outside") + "</strong> the 95% region (posterior log density " +
+                       g(number(truth, "log_density"), 4) + ", the region's threshold " +
+                       g(number(post, "hpd95_log_density"), 4) + ")";
+    if (std::isfinite(number(truth, "ridge_distance_u")))
+      line += "; its distance from the ridge's centre line is " + g(number(truth, "ridge_distance_u"), 3) +
+              " of the box's side (unit cube)";
+    page.callout(inside ? "note" : "warning", line + ". The corner plot marks it (green diamond).");
+  }
   {
     analysis::SummaryTable t;
     t.title = "Posterior";
@@ -404,10 +435,11 @@ ReportOutcome calibration_report(const std::string& dir, const std::string& out_
   if (ps.empty() || array(post, "samples").empty()) {
     page.paragraph("No posterior draws in calibration.json: no corner plot.");
   } else {
-    Figure f = corner_figure(ps, array(post, "samples"), sims, array(post, "map"));
+    Figure f = corner_figure(ps, array(post, "samples"), sims, array(post, "map"), array(truth, "values"));
     f.caption = "The posterior: on the diagonal each parameter's marginal (share of the MCMC draws per bin), below "
-                "it each pair's draws (blue dots), the simulations (open circles) and the best estimate (cross). "
-                "Axes span the prior box; a band across a panel is a ridge the measurements do not resolve.";
+                "it each pair's draws (blue dots), the simulations (open circles) and the best estimate (cross)" +
+                std::string(truth.empty() ? "" : ", the known truth given in the calibration file (green diamond)") +
+                ". Axes span the prior box; a band across a panel is a ridge the measurements do not resolve.";
     page.raw(sink.html(f));
   }
 

@@ -85,22 +85,6 @@ TEST(CalibrateCoverage, TwoParametersSequentialDesign) {
   EXPECT_EQ(ridges, 0) << "an identifiable function reported as a ridge";
 }
 
-namespace {
-
-/// Distance from a point to a polyline (unit cube).
-double distance_to_curve(const std::vector<Eigen::VectorXd>& curve, const Eigen::VectorXd& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < curve.size(); ++i) {
-    const Eigen::VectorXd a = curve[i], b = curve[i + 1];
-    const double len2 = (b - a).squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * (b - a) - p).norm());
-  }
-  return best;
-}
-
-}  // namespace
-
 TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
   // Both quantities depend on mu_s and mu_r only through u_s + u_r: the measurements fix the
   // sum, not the split. Five replicates with truths on different ridges. A 95% region holds
@@ -109,21 +93,27 @@ TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
   int covered = 0;
   for (std::uint64_t r = 0; r < 5; ++r) {
     auto t = standin::truth_of(standin::Function::ridge2, 100 + r);
-    const CalibrationInput in = standin::input(standin::Function::ridge2, t, 100 + r, 25, 10, 5);
+    CalibrationInput in = standin::input(standin::Function::ridge2, t, 100 + r, 25, 10, 5);
+    Eigen::VectorXd tu(2);
+    tu << t[0], t[1];
+    in.truth = in.space.to_natural(tu);
     standin::FunctionSimulator sim(standin::Function::ridge2, 100 + r);
     DriverOptions opt;
     opt.compare_eq14 = false;
     const CalibrationResult res = run_calibration(in, sim, opt);
     const auto& ridge = res.summary.ridge;
-    Eigen::VectorXd tu(2);
-    tu << t[0], t[1];
     SCOPED_TRACE("replicate " + std::to_string(r) + ", truth " + std::to_string(t[0]) + ", " + std::to_string(t[1]));
     EXPECT_TRUE(ridge.found) << "along " << ridge.along_ratio << " across " << ridge.across_ratio;
     EXPECT_EQ(ridge.parameters, (std::vector<std::string>{"mu_s", "mu_r"}));
     const Eigen::Vector2d along(1 / std::sqrt(2.0), -1 / std::sqrt(2.0));
     EXPECT_GT(std::fabs(ridge.direction.dot(along)), 0.95) << ridge.direction.transpose();
-    covered += res.log_density(tu) >= res.summary.hpd95_log_density;
-    EXPECT_LT(distance_to_curve(ridge.curve_u, tu), 0.05) << "the truth lies on the reported ridge";
+    // The [truth] check the calibration reports is the one computed here from its posterior.
+    ASSERT_TRUE(res.truth.given);
+    EXPECT_NEAR((res.truth.u - tu).norm(), 0.0, 1e-12);
+    EXPECT_EQ(res.truth.in_hpd95, res.log_density(tu) >= res.summary.hpd95_log_density);
+    covered += res.truth.in_hpd95;
+    EXPECT_NEAR(res.truth.ridge_distance_u, distance_to_polyline(ridge.curve_u, tu), 1e-12);
+    EXPECT_LT(res.truth.ridge_distance_u, 0.05) << "the truth lies on the reported ridge";
     for (const auto& e : res.summary.parameters) EXPECT_NE(e.identification, "identified") << e.name;
     EXPECT_FALSE(ridge.text.empty());
     bool warned = false;
@@ -131,4 +121,41 @@ TEST(CalibrateRidge, ReportedAlongTheRidgeWithTheTruthOnIt) {
     EXPECT_TRUE(warned);
   }
   EXPECT_GE(covered, 4) << "replicates whose truth lies in the 95% region";
+}
+
+TEST(CalibrateTruth, ReportedInsideOrOutsideTheRegion) {
+  // The same calibration (replicate 3 of the smooth function) checked against its own truth
+  // and against a point in the far corner of the box: the [truth] check changes nothing that is
+  // fitted, and says inside or outside as the posterior's log density does.
+  const auto t = standin::truth_of(standin::Function::smooth2, 3);
+  Eigen::VectorXd tu(2), far(2);
+  tu << t[0], t[1];
+  far << (t[0] < 0.5 ? 0.98 : 0.02), (t[1] < 0.5 ? 0.98 : 0.02);
+  DriverOptions opt;
+  opt.compare_eq14 = false;
+  CalibrationInput in = standin::input(standin::Function::smooth2, t, 3, 16, 8, 4);
+  standin::FunctionSimulator plain_sim(standin::Function::smooth2, 3);
+  const CalibrationResult plain = run_calibration(in, plain_sim, opt);
+  EXPECT_FALSE(plain.truth.given);
+  EXPECT_EQ(truth_text(in, plain), "");
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd u = k == 0 ? tu : far;
+    in.truth = in.space.to_natural(u);
+    standin::FunctionSimulator sim(standin::Function::smooth2, 3);
+    const CalibrationResult res = run_calibration(in, sim, opt);
+    ASSERT_TRUE(res.truth.given);
+    EXPECT_EQ(res.summary.parameters[0].median_u, plain.summary.parameters[0].median_u) << "the truth changed the fit";
+    EXPECT_DOUBLE_EQ(res.truth.log_density, res.log_density(u));
+    EXPECT_EQ(res.truth.in_hpd95, res.log_density(u) >= res.summary.hpd95_log_density);
+    EXPECT_LT(res.truth.ridge_distance_u, 0) << "no ridge, no distance from it";
+    const std::string line = truth_text(in, res);
+    EXPECT_NE(line.find(res.truth.in_hpd95 ? "INSIDE the 95% region" : "OUTSIDE the 95% region"), std::string::npos)
+        << line;
+    EXPECT_NE(summary_text(in, res).find(line), std::string::npos);
+    const auto j = to_json(in, res);
+    EXPECT_EQ(j["posterior"]["truth"]["in_hpd95"].get<bool>(), res.truth.in_hpd95);
+    if (k == 1) {
+      EXPECT_FALSE(res.truth.in_hpd95) << "a corner far from the truth (" << far.transpose() << ") is in the region";
+    }
+  }
 }

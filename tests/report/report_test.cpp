@@ -537,7 +537,9 @@ fs::path calibration_folder(const std::string& name, bool ridge = false) {
   const fs::path d = fresh(name);
   const auto f = ridge ? standin::Function::ridge2 : standin::Function::smooth2;
   const std::uint64_t r = ridge ? 101 : 3;
-  auto in = standin::input(f, standin::truth_of(f, r), r, 16, 8, 4);
+  const auto t = standin::truth_of(f, r);
+  auto in = standin::input(f, t, r, 16, 8, 4);
+  in.truth = in.space.to_natural(Eigen::Vector2d(t[0], t[1]));  // the report marks it
   write(d / "base.toml", "[[interactions]]\nfriction = 0.3\nrolling_friction = 0.2\n[bed]\nseed = 1\n");
   in.file = (d / "cal.toml").string();
   in.base = (d / "base.toml").string();
@@ -561,6 +563,12 @@ TEST(ReportCalibration, CornerConvergenceParityAndRendersInChromium) {
                          "id=\"simulations\"", "Posterior", "Leave-one-out", "Every simulation"})
     EXPECT_NE(html.find(id), std::string::npos) << id;
   EXPECT_NE(html.find("mu_s"), std::string::npos);
+  const auto cj = nlohmann::json::parse(read(d / "calibration.json"));
+  const bool inside = cj["posterior"]["truth"]["in_hpd95"].get<bool>();
+  EXPECT_NE(html.find(std::string("<strong>The truth</strong> given in the calibration file (mu_s = ")), std::string::npos);
+  EXPECT_NE(html.find(std::string("lies <strong>") + (inside ? "inside" : "outside") + "</strong> the 95% region"),
+            std::string::npos);
+  EXPECT_NE(html.find("green diamond"), std::string::npos);
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   EXPECT_EQ(r.figures, 3);
   EXPECT_EQ(r.figures_failed, 0);
@@ -575,6 +583,7 @@ TEST(ReportCalibration, ARidgeIsShownAsARidge) {
   const std::string html = read(r.path);
   EXPECT_NE(html.find("A ridge:"), std::string::npos);
   EXPECT_NE(html.find("ridge_*.toml"), std::string::npos);
+  EXPECT_NE(html.find("its distance from the ridge's centre line is"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "ridge_1.toml"));
 }
 
