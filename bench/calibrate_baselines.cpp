@@ -13,6 +13,7 @@
 // largest per parameter), the 95% interval's width over the prior's, and whether the 95%
 // region holds the truth. Prints one line per replicate (--verbose) and a Markdown table.
 //   calibrate_baselines [--replicates N] [--budget B] [--initial I] [--batch K] [--function smooth2|smooth3]
+//                       [--stop-change X] (0: the sequential design runs its whole budget)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,8 +59,9 @@ double mean(const std::vector<double>& v) {
 }
 
 Score score_driver(standin::Function f, std::uint64_t r, const std::vector<double>& t, int total, int initial,
-                   int batch) {
-  const CalibrationInput in = standin::input(f, t, r, total, initial, batch);
+                   int batch, double stop_change) {
+  CalibrationInput in = standin::input(f, t, r, total, initial, batch);
+  in.stop.interval_change = stop_change;
   standin::FunctionSimulator sim(f, r);
   DriverOptions opt;
   opt.compare_eq14 = false;
@@ -142,6 +144,7 @@ Score score_optimiser(nlopt::algorithm algorithm, standin::Function f, std::uint
 
 int main(int argc, char** argv) {
   int replicates = 50, budget = 25, initial = 10, batch = 5;
+  double stop_change = 0.05;  // the product's default; 0 = never stop early (the whole budget)
   bool verbose = false;
   standin::Function f = standin::Function::smooth2;
   for (int i = 1; i < argc; ++i) {
@@ -157,6 +160,7 @@ int main(int argc, char** argv) {
     else if (a == "--budget") budget = std::atoi(value().c_str());
     else if (a == "--initial") initial = std::atoi(value().c_str());
     else if (a == "--batch") batch = std::atoi(value().c_str());
+    else if (a == "--stop-change") stop_change = std::atof(value().c_str());
     else if (a == "--verbose") verbose = true;
     else if (a == "--function") {
       const std::string v = value();
@@ -168,7 +172,7 @@ int main(int argc, char** argv) {
       }
     } else {
       std::cerr << "usage: calibrate_baselines [--replicates N] [--budget B] [--initial I] [--batch K] "
-                   "[--function smooth2|smooth3] [--verbose]\n";
+                   "[--function smooth2|smooth3] [--stop-change X] [--verbose]\n";
       return 2;
     }
   }
@@ -183,8 +187,8 @@ int main(int argc, char** argv) {
     const auto t = standin::truth_of(f, ur);
     for (int m = 0; m < 4; ++m) {
       const auto t0 = std::chrono::steady_clock::now();
-      Score s = m == 0   ? score_driver(f, ur, t, budget, initial, batch)
-                : m == 1 ? score_driver(f, ur, t, budget, budget, batch)
+      Score s = m == 0   ? score_driver(f, ur, t, budget, initial, batch, stop_change)
+                : m == 1 ? score_driver(f, ur, t, budget, budget, batch, stop_change)
                 : m == 2 ? score_optimiser(nlopt::GN_CRS2_LM, f, ur, t, budget)
                          : score_optimiser(nlopt::GN_DIRECT_L, f, ur, t, budget);
       tally[m].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -194,8 +198,10 @@ int main(int argc, char** argv) {
       tally[m].scores.push_back(s);
     }
   }
-  std::printf("Stand-in %s, %d replicates, budget %d simulations (sequential: %d initial + batches of %d)\n\n",
-              f == standin::Function::smooth2 ? "smooth2" : "smooth3", replicates, budget, initial, batch);
+  std::printf("Stand-in %s, %d replicates, budget %d simulations (sequential: %d initial + batches of %d, "
+              "stop when the intervals move by less than %g of the prior)\n\n",
+              f == standin::Function::smooth2 ? "smooth2" : "smooth3", replicates, budget, initial, batch,
+              stop_change);
   std::printf("| method | median distance | mean distance | max-parameter error <= 0.05 | median width / prior | "
               "95%% region holds the truth | simulations (mean) | wall s |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int m = 0; m < 4; ++m) {
