@@ -577,7 +577,8 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
         if (begin[i] == begin[i + 1]) break;
         mesh_hits.clear();
         mesh_contacts(w.mesh, mesh_cand_[k].data() + begin[i],
-                      static_cast<std::size_t>(begin[i + 1] - begin[i]), xb, r, mesh_hits);
+                      static_cast<std::size_t>(begin[i + 1] - begin[i]), xb, r, mesh_hits,
+                      &w.grid);
         for (const MeshContact& m : mesh_hits)
           push(static_cast<int>(k), m.point, w.to_world(m.point), w.dir_to_world(m.normal),
                m.overlap);

@@ -193,6 +193,64 @@ TEST(MeshContact, ConvexEdgeAndCornerGiveOneContact) {
   EXPECT_NEAR(cs[0].overlap, 0.05, 1e-14);
 }
 
+TEST(MeshGrid, MayTouchRejectsOnlyTrianglesTheExactTestMisses) {
+  // Random triangles, slivers (third vertex within 1e-12..1e-3 of the first edge) and collapsed
+  // ones; spheres placed at the triangle's plane distance r (1 + e) for e from -1e-3 to 1e-3
+  // (through the rejection's margin of 1e-6) and beside its edges. The cheap test may keep a
+  // triangle the exact one misses, never the other way round, and mesh_contacts gives the same
+  // contacts, bit for bit, with the grid's rejection as without it.
+  std::mt19937_64 rng(11);
+  TriangleMesh m = random_soup(1500, 0.05, rng);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b = a + Vec3{0.05 * u(rng), 0.05 * u(rng), 0.0};
+    const Vec3 off = Vec3{0, 0, 1} * (k % 3 == 0 ? 0.0 : std::pow(10.0, -12.0 + 9.0 * u(rng)));
+    const int v = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {a, b, a + (b - a) * (2.0 * u(rng) - 0.5) + off});
+    m.triangles.push_back({v, v + 1, v + 2});
+  }
+  const MeshGrid grid(m, 0.05);
+  long rejected = 0, touching = 0, checked = 0;
+  for (int q = 0; q < 40000; ++q) {
+    const int t = static_cast<int>(rng() % m.size());
+    const Vec3 &a = m.vertex(t, 0), &b = m.vertex(t, 1), &c = m.vertex(t, 2);
+    double w1 = u(rng), w2 = u(rng);
+    if (w1 + w2 > 1.0) w1 = 1.0 - w1, w2 = 1.0 - w2;
+    const double spread = q % 2 ? 1.0 : 1.6;  // beyond the edges for half of them
+    const Vec3 on = a + (b - a) * (spread * w1) + (c - a) * (spread * w2);
+    const double r = 0.001 + 0.05 * u(rng);
+    const double e = (2.0 * u(rng) - 1.0) * std::pow(10.0, -3.0 - 5.0 * u(rng));
+    Vec3 n = m.normal(t);
+    if (!(norm2(n) > 0.0)) n = {0, 0, 1};
+    const Vec3 center = on + n * (r * (1.0 + e) * (q % 4 < 2 ? 1.0 : -1.0));
+    const Vec3 cp = closest_point_on_triangle(center, a, b, c);
+    const bool touches = !(norm2(center - cp) >= r * r);
+    touching += touches;
+    if (!grid.may_touch(t, MeshGrid::probe(center, r))) {
+      ++rejected;
+      EXPECT_FALSE(touches) << "query " << q << " triangle " << t << " e " << e;
+    }
+    // The same contacts with the rejection as without, over the triangles near the sphere.
+    std::vector<int> cand;
+    grid.candidates(center, r, cand);
+    std::vector<MeshContact> plain, fast;
+    mesh_contacts(m, cand.data(), cand.size(), center, r, plain);
+    mesh_contacts(m, cand.data(), cand.size(), center, r, fast, &grid);
+    ASSERT_EQ(plain.size(), fast.size()) << "query " << q;
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      EXPECT_EQ(plain[i].triangle, fast[i].triangle);
+      EXPECT_EQ(plain[i].point, fast[i].point);
+      EXPECT_EQ(plain[i].normal, fast[i].normal);
+      EXPECT_EQ(plain[i].overlap, fast[i].overlap);
+    }
+    checked += static_cast<long>(cand.size());
+  }
+  // The test reaches both sides of the margin.
+  EXPECT_GT(rejected, 8000);
+  EXPECT_GT(touching, 8000);
+  EXPECT_GT(checked, 50000);
+}
+
 TEST(Primitive, PlaneContactByHand) {
   const Vec3 n = normalized({0, 3, 4});
   const auto c = plane_contact({0, 0, 1}, n, Vec3{2, 0, 1} + n * 0.7, 1.0);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/geometry/mesh_grid.hpp"
+
 namespace ft4dem::dem {
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -34,11 +36,14 @@ int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, 
 }
 
 int mesh_contacts(const TriangleMesh& mesh, const int* candidates, std::size_t count,
-                  const Vec3& center, double radius, std::vector<MeshContact>& out) {
+                  const Vec3& center, double radius, std::vector<MeshContact>& out,
+                  const MeshGrid* grid) {
   const std::size_t first = out.size();
   const double r2 = radius * radius;
+  const MeshGrid::Probe probe = MeshGrid::probe(center, radius);
   for (std::size_t n = 0; n < count; ++n) {
     const int t = candidates[n];
+    if (grid && !grid->may_touch(t, probe)) continue;
     const Vec3 q = closest_point_on_triangle(center, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
     const Vec3 d = center - q;
     const double dist2 = norm2(d);

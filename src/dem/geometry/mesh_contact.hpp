@@ -8,6 +8,8 @@
 
 namespace ft4dem::dem {
 
+class MeshGrid;
+
 /// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
@@ -26,8 +28,11 @@ struct MeshContact {
 /// meeting at a concave corner both push. Appends to `out`; returns the number added.
 int mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& candidates, const Vec3& center,
                   double radius, std::vector<MeshContact>& out);
-/// The same for `count` candidates at `candidates` (a span of a longer list: no copy).
+/// The same for `count` candidates at `candidates` (a span of a longer list: no copy). With
+/// `grid` (the mesh's own), a candidate it says the sphere cannot touch (MeshGrid::may_touch)
+/// is skipped before the exact test: the same contacts, bit for bit, for less work.
 int mesh_contacts(const TriangleMesh& mesh, const int* candidates, std::size_t count,
-                  const Vec3& center, double radius, std::vector<MeshContact>& out);
+                  const Vec3& center, double radius, std::vector<MeshContact>& out,
+                  const MeshGrid* grid = nullptr);
 
 }  // namespace ft4dem::dem

@@ -17,6 +17,7 @@ MeshGrid::MeshGrid(const TriangleMesh& mesh, double cell_size) {
   const int nt = static_cast<int>(mesh.size());
   tri_lo_.resize(nt);
   tri_hi_.resize(nt);
+  tri_bounds_.resize(nt);
   Vec3 lo{}, hi{};
   for (int t = 0; t < nt; ++t) {
     Vec3 a = mesh.vertex(t, 0), b = a;
@@ -29,6 +30,20 @@ MeshGrid::MeshGrid(const TriangleMesh& mesh, double cell_size) {
     }
     tri_lo_[t] = a;
     tri_hi_[t] = b;
+    Bounds& bt = tri_bounds_[t];
+    const Vec3 &v0 = mesh.vertex(t, 0), &v1 = mesh.vertex(t, 1), &v2 = mesh.vertex(t, 2);
+    const Vec3 e1 = v1 - v0, e2 = v2 - v0;
+    const Vec3 c = cross(e1, e2);
+    const double c2 = norm2(c);
+    if (c2 > 1e-6 * norm2(e1) * norm2(e2) && std::isfinite(c2)) {
+      bt.normal = c / std::sqrt(c2);
+      bt.offset = dot(bt.normal, v0);
+    }
+    double scale = std::sqrt(std::max({norm2(e1), norm2(e2), norm2(v2 - v1)}));
+    for (int d = 0; d < 3; ++d) scale += std::max(std::fabs(a[d]), std::fabs(b[d]));
+    bt.slack = 1e-10 * scale;
+    bt.lo = a - Vec3{bt.slack, bt.slack, bt.slack};
+    bt.hi = b + Vec3{bt.slack, bt.slack, bt.slack};
     if (t == 0) {
       lo = a;
       hi = b;

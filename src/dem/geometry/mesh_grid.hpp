@@ -2,6 +2,7 @@
 /// A uniform cell grid over a mesh's triangles in the mesh's own frame, so that the triangles
 /// near a sphere are found without testing every triangle. Built once for a rigid mesh.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -26,6 +27,31 @@ class MeshGrid {
   void candidates_within(const TriangleMesh& mesh, const Vec3& center, double radius,
                          std::vector<int>& out) const;
 
+  /// A sphere as may_touch() tests it: its centre (mesh frame), its radius grown by 1e-6 and by
+  /// 1e-10 of its coordinates' scale, and the box of that reach. Made once per sphere.
+  struct Probe {
+    Vec3 center, lo, hi;
+    double reach;
+  };
+  static Probe probe(const Vec3& center, double radius) {
+    const double reach =
+        radius * (1.0 + 1e-6) +
+        1e-10 * (std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z));
+    return {center, center - Vec3{reach, reach, reach}, center + Vec3{reach, reach, reach}, reach};
+  }
+  /// False only when the sphere certainly does not touch triangle t: its centre is farther than
+  /// the probe's reach plus the triangle's own slack (1e-10 of its coordinates' scale) from the
+  /// triangle's bounding box or, for a well-shaped triangle, from its plane. The margin is far
+  /// above the rounding of the exact test (closest_point_on_triangle): a cheap rejection before
+  /// it that never drops a triangle the exact test would keep.
+  bool may_touch(int t, const Probe& s) const {
+    const Bounds& b = tri_bounds_[t];
+    if (s.lo.x > b.hi.x || s.lo.y > b.hi.y || s.lo.z > b.hi.z || s.hi.x < b.lo.x ||
+        s.hi.y < b.lo.y || s.hi.z < b.lo.z)
+      return false;
+    return !(std::fabs(dot(s.center, b.normal) - b.offset) > s.reach + b.slack);
+  }
+
   double cell_size() const { return cell_; }
   std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
 
@@ -36,6 +62,16 @@ class MeshGrid {
   std::vector<int> cell_start_;   // CSR: cell c holds tri_of_cell_[cell_start_[c] .. cell_start_[c+1])
   std::vector<int> tri_of_cell_;
   std::vector<Vec3> tri_lo_, tri_hi_;
+  // Each triangle for may_touch(): its bounding box grown by its slack, its plane (unit normal
+  // and offset, dot(normal, vertex 0); zero for a triangle whose normal is ill-conditioned --
+  // the sine of the angle at vertex 0 below 1e-3, or not finite -- so that the plane never
+  // rejects) and its slack, 1e-10 x (the sum over axes of its largest |coordinate| + its
+  // longest edge), m.
+  struct Bounds {
+    Vec3 lo, hi, normal;
+    double offset = 0.0, slack = 0.0;
+  };
+  std::vector<Bounds> tri_bounds_;
   std::vector<std::array<int, 3>> tri_cell_lo_, tri_cell_hi_;  // each triangle's cell box
 
   std::array<int, 3> cell_of(const Vec3& p) const;  // clamped into the grid

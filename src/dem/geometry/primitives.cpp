@@ -37,15 +37,20 @@ std::optional<WallContact> cylinder_inner_contact(const Vec3& point, const Vec3&
   const double h = dot(rel, axis);
   const Vec3 radial_vec = rel - axis * h;
   const double rho = norm(radial_vec);
-  // On the axis every direction is as close: pick one perpendicular to the axis.
-  Vec3 radial = rho > 0.0 ? radial_vec / rho
-                          : normalized(std::abs(axis.x) < 0.9 ? cross(axis, Vec3{1, 0, 0})
-                                                              : cross(axis, Vec3{0, 1, 0}));
+  // On the axis every direction is as close: pick one perpendicular to the axis. Computed only
+  // once a contact is possible (most calls are for a sphere near the wall but not touching it).
+  auto radial_unit = [&] {
+    return rho > 0.0 ? radial_vec / rho
+                     : normalized(std::abs(axis.x) < 0.9 ? cross(axis, Vec3{1, 0, 0})
+                                                         : cross(axis, Vec3{0, 1, 0}));
+  };
   if (h >= z_lo && h <= z_hi) {
     const double overlap = radius - (cyl_radius - rho);
     if (overlap <= 0.0) return std::nullopt;
+    const Vec3 radial = radial_unit();
     return WallContact{point + axis * h + radial * cyl_radius, -radial, overlap};
   }
+  const Vec3 radial = radial_unit();
   // Beyond an end: the closest point is on that end's rim circle.
   const double h_end = h < z_lo ? z_lo : z_hi;
   const Vec3 q = point + axis * h_end + radial * cyl_radius;
