@@ -390,6 +390,17 @@ void Simulation::rebuild() {
       cands.insert(cands.end(), items[ch].begin(), items[ch].end());
     }
   }
+  // Whether particle i may touch any wall until the next rebuild: an analytic wall near it
+  // (moving ones always are), a wall past the mask's 32 bits, or a mesh candidate. The force
+  // loop calls wall_contacts() only for these and for particles still holding a wall contact.
+  wall_any_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    bool any = wall_near_[i] != 0u || walls_.size() > 32;
+    for (std::size_t k = 0; k < walls_.size() && !any; ++k)
+      any = walls_[k].type == WallType::mesh &&
+            mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
+    wall_any_[i] = any;
+  }
   x_at_build_ = p_.x;
   ++builds_;
 }
@@ -508,7 +519,9 @@ void Simulation::compute_forces(bool kick) {
       }
       p_.f[i] = f;
       p_.t[i] = t;
-      if (nw) wall_contacts(law, static_cast<int>(i), loads, worst);
+      // Most particles of a bed are near no wall and hold no wall contact: no call for them.
+      if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
+        wall_contacts(law, static_cast<int>(i), loads, worst);
       if (!kick) continue;
       p_.v[i] += p_.f[i] * (h / p_.mass[i]);
       p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
@@ -530,18 +543,9 @@ void Simulation::compute_forces(bool kick) {
 
 template <class Law>
 void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& worst) {
-  // Most particles of a bed are near no wall and hold no wall contact: leave before the
-  // per-contact buffers below are set up (they were a quarter of this function's time).
+  // Called only for a particle that may touch a wall or holds a wall contact (wall_any_).
   const std::uint32_t near = wall_near_[i];
-  bool any = wall_slot_count_[i] > 0;
-  for (std::size_t k = 0; k < walls_.size() && !any; ++k) {
-    const Wall& w = walls_[k];
-    if (w.type == WallType::mesh)
-      any = mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
-    else
-      any = k >= 32 || (near >> k & 1u);
-  }
-  if (!any) return;
+  const std::size_t nw = walls_.size();
   // Per-thread scratch, reused: fixed arrays of MAX_WALL_CONTACTS here were zeroed on every
   // call (1.5 kB; BENCHMARKS.md, "Levers").
   struct Found {
@@ -561,9 +565,13 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
                                " wall patches at once");
     found.push_back({w, pb, pw, nw, ov});
   };
-  for (std::size_t k = 0; k < walls_.size(); ++k) {
+  for (std::size_t k = 0; k < nw; ++k) {
     const Wall& w = walls_[k];
-    if (k < 32 && w.type != WallType::mesh && !(near >> k & 1u)) continue;
+    if (w.type == WallType::mesh) {
+      if (mesh_cand_begin_[k][i] == mesh_cand_begin_[k][i + 1]) continue;  // before its frame
+    } else if (k < 32 && !(near >> k & 1u)) {
+      continue;
+    }
     const Vec3 xb = w.to_body(x);
     std::optional<WallContact> c;
     switch (w.type) {
@@ -574,7 +582,6 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
         break;
       case WallType::mesh: {
         const auto& begin = mesh_cand_begin_[k];
-        if (begin[i] == begin[i + 1]) break;
         mesh_hits.clear();
         mesh_contacts(w.mesh, mesh_cand_[k].data() + begin[i],
                       static_cast<std::size_t>(begin[i + 1] - begin[i]), xb, r, mesh_hits,
@@ -707,7 +714,7 @@ std::size_t Simulation::memory_bytes() const {
        b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
-  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_);
+  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_) + b(wall_any_);
   s += grid_.memory_bytes();
   return s;
 }

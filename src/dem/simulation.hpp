@@ -189,6 +189,7 @@ class Simulation {
   std::vector<WallSlot> wall_slots_;  // MAX_WALL_CONTACTS per particle
   std::vector<int> wall_slot_count_;
   std::vector<std::uint32_t> wall_near_;  // per particle: bit k = analytic wall k may touch
+  std::vector<std::uint8_t> wall_any_;    // per particle: may touch any wall (rebuild())
 
   std::vector<WallLoad> chunk_loads_;
 };
