@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -276,8 +277,25 @@ AnalysisResults analyze(const CsvTable& table, const AnalyzeOptions& o) {
       const auto u = o.response_units.find(ra.name);
       ra.unit = u == o.response_units.end() ? "" : u->second;
       Eigen::VectorXd y(n);
-      for (Eigen::Index i = 0; i < n; ++i)
-        y(i) = table.number(rows[static_cast<std::size_t>(i)], rcol[ri]);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::size_t r = rows[static_cast<std::size_t>(i)];
+        y(i) = table.number(r, rcol[ri]);
+        // Beyond this the sums of squares of a fit overflow (found by fuzz_csv).
+        constexpr double kLargest = 1e150;
+        if (std::fabs(y(i)) > kLargest) {
+          char v[32];
+          std::snprintf(v, sizeof v, "%.3g", y(i));
+          std::string m = table.source();  // appended: GCC 12's false -Wrestrict on a + chain
+          m += ": data row ";
+          m += std::to_string(r + 1);
+          m += ", column '";
+          m += ra.column;
+          m += "': ";
+          m += v;
+          m += " is too large to analyse (|value| <= 1e150): check the column and its units";
+          throw InputError(m);
+        }
+      }
       ra.observed.assign(y.data(), y.data() + n);
       std::vector<Term> terms;
       if (o.terms.empty()) {

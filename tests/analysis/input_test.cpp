@@ -174,6 +174,15 @@ TEST(AnalysisInput, TooFewRunsForAnyModelIsAnError) {
   EXPECT_NE(msg.find("not estimable from 3 runs"), std::string::npos) << msg;
 }
 
+// A response so large that its sums of squares would overflow (found by fuzz_csv) is an input
+// error naming the row and column, not a NaN F statistic that Boost's F distribution refuses.
+TEST(AnalysisInput, ResponseTooLargeToFitIsAnError) {
+  const auto t = CsvTable::parse(factorial_csv("11,1,-1,1,1e233,ok\n"), "big.csv");
+  const auto msg = error_of([&] { analyze(t, xyz_options()); });
+  EXPECT_NE(msg.find("big.csv: data row 11, column 'y': 1e+233 is too large to analyse"),
+            std::string::npos) << msg;
+}
+
 TEST(AnalysisInput, DesignWithoutMembershipColumnNeedsRows) {
   const auto t = CsvTable::parse(factorial_csv(), "f.csv");
   auto o = xyz_options();
