@@ -32,8 +32,13 @@ std::string factorial_csv(const std::string& extra_row = "") {
     const double x1 = (c & 1) ? 1 : -1, x2 = (c & 2) ? 1 : -1, x3 = (c & 4) ? 1 : -1;
     const double y = 1 + 2 * x1 + 3 * x1 * x2 + 0.01 * x1 * x2 * x3;
     ++id;
-    s += std::to_string(id) + "," + std::to_string(x1) + "," + std::to_string(x2) + "," +
-         std::to_string(x3) + "," + std::to_string(y) + ",ok\n";
+    // Appended piece by piece: GCC 12 gives a false -Wrestrict on the + chain once inlined.
+    for (const std::string& cell : {std::to_string(id), std::to_string(x1), std::to_string(x2),
+                                    std::to_string(x3), std::to_string(y)}) {
+      s += cell;
+      s += ',';
+    }
+    s += "ok\n";
   }
   for (int c = 0; c < 2; ++c) {
     ++id;
