@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/geometry/cell_index.hpp"
 #include "dem/geometry/mesh_contact.hpp"
 
 namespace ft4dem::dem {
@@ -93,12 +94,8 @@ MeshGrid::MeshGrid(const TriangleMesh& mesh, double cell_size) {
 }
 
 std::array<int, 3> MeshGrid::cell_of(const Vec3& p) const {
-  auto clampi = [](double v, int n) {
-    if (!(v > 0.0)) return 0;  // also NaN
-    return v >= n - 1 ? n - 1 : static_cast<int>(v);
-  };
-  return {clampi(std::floor((p.x - lo_.x) / cell_), nx_), clampi(std::floor((p.y - lo_.y) / cell_), ny_),
-          clampi(std::floor((p.z - lo_.z) / cell_), nz_)};
+  return {clamped_cell((p.x - lo_.x) / cell_, nx_), clamped_cell((p.y - lo_.y) / cell_, ny_),
+          clamped_cell((p.z - lo_.z) / cell_, nz_)};
 }
 
 void MeshGrid::candidates(const Vec3& center, double radius, std::vector<int>& out) const {

@@ -3,20 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/geometry/cell_index.hpp"
+
 namespace ft4dem::dem {
 
-namespace {
-
-/// The cell index 0..n-1 of a coordinate `u` in cell widths from the grid's low corner, clamped
-/// before it is converted (a position far outside the grid, or NaN, has no int: found by
-/// fuzz_state_file); the same index as clamping the converted value wherever that is defined.
-int clamped_cell(double u, int n) {
-  if (!(u > 0.0)) return 0;
-  return u < n - 1 ? static_cast<int>(u) : n - 1;
-}
-
-}  // namespace
-
+// Clamped before converting (geometry/cell_index.hpp): a position far outside the grid reached
+// an undefined conversion here (found by fuzz_state_file); the same index wherever it was defined.
 int CellGrid::cell_of(const Vec3& p) const {
   const int cx = clamped_cell((p.x - lo_.x) / cell_, nx_);
   const int cy = clamped_cell((p.y - lo_.y) / cell_, ny_);
