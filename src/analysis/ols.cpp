@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include <boost/math/distributions/fisher_f.hpp>
@@ -130,18 +129,6 @@ OlsResults OlsModel::fit() const {
     r.residuals[i] = res(i);
     r.fitted[i] = y_(i) - res(i);
     ssr += (r.fitted[i] - ybar) * (r.fitted[i] - ybar);
-  }
-  // Responses beyond ~1e154 overflow the sums of squares, and their F and t statistics are NaN
-  // (found by fuzz_csv: a BFE of 1e233 made Boost's F distribution throw).
-  if (!std::isfinite(r.sse) || !std::isfinite(sst_u) || !std::isfinite(ssr)) {
-    // Built by appending: GCC 12 gives a false -Wrestrict on a chain of string +.
-    std::string m = "least squares: the response values are too large to fit (their sums of "
-                    "squares overflow; the largest is ";
-    char largest[32];
-    std::snprintf(largest, sizeof largest, "%.3g", y_.cwiseAbs().maxCoeff());
-    m += largest;
-    m += "): check the response column and its units";
-    throw InputError(m);
   }
   if (p > 1 && s2 > 0) {
     r.f = (ssr / static_cast<double>(p - 1)) / s2;
