@@ -14,14 +14,19 @@
 // FT4 run (BM_Ft4): the default deck itself (examples/ft4_default.toml), its bed prepared by
 // run_ft4 (filled, settled, split; saved with bed.save and loaded once), the blade placed at full
 // depth -- it ends the benchmark where the BFE stroke ends -- with the spheres it would cut
-// removed, then turning and descending at the stroke's rates: FT4_WARM_STEPS steps to engage the
-// bed, then FT4_ITERS x FT4_STEPS_PER_ITER timed steps (a fixed count: the same work every run,
-// so callgrind's instruction counts compare builds). Coarse generated blade, and the reference
+// removed, then turning and descending at the stroke's rates: FT4_WARM_STEPS steps (at least
+// FT4_WARM_TIME) to engage the bed, then FT4_ITERS x FT4_STEPS_PER_ITER timed steps (a fixed
+// count: the same work every run, so callgrind's instruction counts compare builds). Coarse generated blade, and the reference
 // STL when present (FT4DEM_REFERENCE_STL, default /work/shared/reference/ft4-blade-48mm.stl; the
-// project does not ship it, so the case is skipped with a message when it is absent).
-// FT4DEM_BENCH_BED=FILE keeps the prepared bed in FILE and reuses it (profiles start faster).
+// project does not ship it, so the case is skipped with a message when it is absent). Beside
+// the default deck, three variants with the coarse blade (ft4_deck_doc): spheres of 2 mm (13,600
+// inserted), and the particles' Y at 2e9 and 2e11 Pa (the rate at each stiffness of the paper's
+// design; the stiffest bed's settling takes ~2 million steps, most of `make bench`'s time).
+// FT4DEM_BENCH_BED=FILE keeps the prepared beds in FILE (the default deck) and FILE-2mm,
+// FILE-Y2e9, FILE-Y2e11, and reuses them (profiles start faster).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -338,6 +343,10 @@ void BM_Blade(benchmark::State& state) {
 // ---- The FT4 run: the default deck, blade at full depth ---------------------------------------
 
 constexpr long FT4_WARM_STEPS = 2000;
+// The warm-up lasts at least this long in simulated time (2,000 steps of the default deck), so
+// that on the stiff decks, whose step is 10x and 100x shorter, the blade has turned far enough
+// into the bed to touch it as it does on the default one (with 2,000 steps it did not).
+constexpr double FT4_WARM_TIME = 0.024;  // s
 constexpr long FT4_STEPS_PER_ITER = 250;
 constexpr long FT4_ITERS = 20;
 
@@ -347,16 +356,43 @@ struct Ft4Deck {
   double bed_top = 0.0;
 };
 
-const Ft4Deck& ft4_deck() {
+// The decks of BM_Ft4: the default one, and the default with one change -- spheres of 2 mm
+// (13,600 inserted: the 13,000-sphere bed of issue 10's scaling figure), or the particles'
+// Young's modulus at the paper design's centre and high level (Table 2: 2e9 and 2e11 Pa; the
+// time step follows, 10x and 100x smaller, and so do the settling's steps).
+constexpr int FT4_DECKS = 4;
+const char* const FT4_DECK_NAMES[FT4_DECKS] = {"default", "2mm", "Y2e9", "Y2e11"};
+
+toml::table ft4_deck_doc(int kind, const std::string& path) {
+  toml::table doc = toml::parse_file(path);
+  switch (kind) {
+    case 1:
+      doc["bed"].as_table()->insert_or_assign("diameter", 0.002);
+      doc["bed"].as_table()->insert_or_assign("count", 13600);
+      break;
+    case 2:
+    case 3:
+      doc["materials"]["particle"].as_table()->insert_or_assign("youngs_modulus",
+                                                                 kind == 2 ? 2e9 : 2e11);
+      break;
+    default: break;
+  }
+  return doc;
+}
+
+const Ft4Deck& ft4_deck(int kind) {
   namespace fs = std::filesystem;
-  static Ft4Deck deck;
+  static Ft4Deck decks[FT4_DECKS];
+  Ft4Deck& deck = decks[kind];
   if (deck.bed[1]) return deck;
   const std::string path = FT4DEM_SOURCE_DIR "/examples/ft4_default.toml";
-  const toml::table doc = toml::parse_file(path);
+  const toml::table doc = ft4_deck_doc(kind, path);
   deck.config = ft4::read_ft4_config(doc, path);
   const fs::path dir = fs::temp_directory_path() / ("ft4dem-bench." + std::to_string(getpid()));
   const char* keep = std::getenv("FT4DEM_BENCH_BED");
-  const fs::path bed_file = keep && *keep ? fs::path(keep) : dir / "bed.bin";
+  const std::string suffix = kind == 0 ? "" : std::string("-") + FT4_DECK_NAMES[kind];
+  const fs::path bed_file =
+      keep && *keep ? fs::path(std::string(keep) + suffix) : dir / ("bed" + suffix + ".bin");
   if (!fs::exists(bed_file)) {
     // The run's own preparation, saved; its strokes shortened to nothing (only the bed is used).
     toml::table prep = doc;
@@ -366,7 +402,7 @@ const Ft4Deck& ft4_deck() {
     prep["output"].as_table()->insert_or_assign("checkpoint_interval", 0.0);
     ft4::RunOptions o;
     o.progress = false;
-    o.threads = 1;
+    o.threads = 0;  // automatic: the bed does not depend on it
     ft4::run_ft4(ft4::read_ft4_config(prep, path), (dir / "prepare").string(), o);
   }
   for (int t = 1; t <= 2; ++t)
@@ -378,9 +414,10 @@ const Ft4Deck& ft4_deck() {
 }
 
 void BM_Ft4(benchmark::State& state) {
-  const int kind = static_cast<int>(state.range(0));  // 0 coarse, 1 reference STL
-  const int threads = static_cast<int>(state.range(1));
-  const Ft4Deck& deck = ft4_deck();
+  const int deck_kind = static_cast<int>(state.range(0));  // FT4_DECK_NAMES
+  const int kind = static_cast<int>(state.range(1));       // 0 coarse, 1 reference STL
+  const int threads = static_cast<int>(state.range(2));
+  const Ft4Deck& deck = ft4_deck(deck_kind);
   ft4::Ft4Config c = deck.config;
   if (kind == 1) {
     if (!std::filesystem::exists(reference_stl())) {
@@ -406,7 +443,9 @@ void BM_Ft4(benchmark::State& state) {
   Simulation sim = *deck.bed[threads];
   // The run's blade starts `clearance` above the bed and descends |v| * duration; here it
   // reaches that end of the stroke at the last timed step.
-  const long total = FT4_WARM_STEPS + FT4_ITERS * FT4_STEPS_PER_ITER;
+  const long warm =
+      std::max(FT4_WARM_STEPS, std::lround(FT4_WARM_TIME / sim.time_step()));
+  const long total = warm + FT4_ITERS * FT4_STEPS_PER_ITER;
   const double z_end = deck.bed_top + c.blade_clearance + v * s.duration;
   const double z_start = z_end - v * static_cast<double>(total) * sim.time_step();
   Wall blade;
@@ -428,7 +467,7 @@ void BM_Ft4(benchmark::State& state) {
   }
   sim.remove_particles(keep);
   const int bw = sim.add_wall(std::move(blade));
-  sim.run(FT4_WARM_STEPS);
+  sim.run(warm);
   const long s0 = sim.step_count();
   const double c0 = process_cpu_s();
 #ifdef FT4DEM_CALLGRIND
@@ -453,14 +492,15 @@ void BM_Ft4(benchmark::State& state) {
   state.counters["blade_contacts"] = static_cast<double>(blade_contacts);
   state.counters["pairs_per_particle"] = static_cast<double>(sim.pair_count()) / np;
   state.counters["threads"] = sim.threads();
-  state.SetLabel(kind == 0 ? "coarse" : "reference-stl");
+  state.counters["time_step_s"] = sim.time_step();
+  state.SetLabel(std::string(FT4_DECK_NAMES[deck_kind]) + (kind == 0 ? " coarse" : " reference-stl"));
 }
 
 }  // namespace
 
 BENCHMARK(BM_BoxBed)
     ->ArgNames({"n", "threads"})
-    ->ArgsProduct({{2000, 16000, 128000}, {1, 2}})
+    ->ArgsProduct({{500, 1000, 2000, 16000, 128000}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
@@ -472,8 +512,12 @@ BENCHMARK(BM_Blade)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 BENCHMARK(BM_Ft4)
-    ->ArgNames({"blade", "threads"})
-    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"deck", "blade", "threads"})
+    ->ArgsProduct({{0}, {0, 1}, {1, 2}})
+    ->Args({1, 0, 1})
+    ->Args({1, 0, 2})
+    ->Args({2, 0, 1})
+    ->Args({3, 0, 1})
     ->Iterations(FT4_ITERS)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <istream>
 #include <limits>
 #include <ostream>
@@ -19,14 +20,20 @@ namespace ft4dem::dem {
 
 namespace {
 constexpr int CHUNK = 512;  // particles per chunk of the mesh candidate search at rebuilds
-// Particles per chunk of the per-particle force loop. Chunks are handed out dynamically (the
-// particles near the blade, which carry all the mesh work, are contiguous in index) and each
-// chunk's wall-load partial sum is reduced in chunk order, so sums do not depend on threads.
+// Particles per chunk of the step's loops. Each chunk's wall-load partial sum is reduced in
+// chunk order, so sums do not depend on threads. The half kick, the pair loop (a chunk's pairs
+// are those of its particles: pairs are sorted by i) and the per-particle loop give each thread
+// a contiguous run of chunks of about equal cost (partition_chunks(); the pair loop's and the
+// particles' runs split apart a little where their costs differ), so a thread works on nearly
+// the same particles, and their pairs, in every phase of every step: on the 2-core VM a
+// cache line moved between cores costs ~220 ns, and the dynamic schedule this replaced, which
+// moved most particles between the cores on every step, made two threads slower than one
+// (BENCHMARKS.md, "Two threads that help").
 constexpr int FORCE_CHUNK = 64;
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t PARALLEL_MIN = 4096;
-// The same for the pair loop, whose items (a Hertz-Mindlin evaluation) cost ~50x more.
-constexpr std::size_t PARALLEL_MIN_PAIRS = 256;
+// Below this many chunks the step's loops run on one thread.
+constexpr int PARALLEL_MIN_CHUNKS = 3;
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -44,15 +51,108 @@ std::string fmt(const Vec3& v) {
 
 Simulation::Simulation(SimulationOptions options) : options_(options) {}
 
+int automatic_threads(std::size_t particles, int cores, double load_average) {
+  const long busy = std::isfinite(load_average) ? std::lround(std::max(0.0, load_average)) : 0;
+  const long idle = std::max(1L, static_cast<long>(cores) - busy);
+  const long wanted = static_cast<long>(particles / Simulation::PARTICLES_PER_THREAD);
+  return static_cast<int>(std::clamp(wanted, 1L, idle));
+}
+
+namespace {
+// The load average when this process first chose a thread count: read once, so a run that
+// re-chooses later (a resumed state, a copied bed) does not count its own load.
+double load_at_start() {
+  static const double load = [] {
+    double l[1] = {0.0};
+    return ::getloadavg(l, 1) == 1 ? l[0] : 0.0;
+  }();
+  return load;
+}
+}  // namespace
+
 void Simulation::choose_threads() {
-  // As configured, or one per PARTICLES_PER_THREAD particles (parallel regions cost more than
-  // they save on small systems). Results do not depend on the choice.
-  const std::size_t cores = static_cast<std::size_t>(std::max(1, omp_get_num_procs()));
+  // As configured, or by automatic_threads(). Results do not depend on the choice.
   threads_ = options_.threads > 0
                  ? options_.threads
-                 : static_cast<int>(std::clamp<std::size_t>(p_.size() / PARTICLES_PER_THREAD,
-                                                           1, cores));
+                 : automatic_threads(p_.size(), std::max(1, omp_get_num_procs()), load_at_start());
   omp_set_num_threads(threads_);
+  if (initialized_) partition_chunks();
+}
+
+namespace {
+// Boundaries of `threads` contiguous runs of chunks of about equal cost (`cost` cumulative:
+// cost[c] is the cost of chunks [0, c)).
+std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
+  const int nchunk = static_cast<int>(cost.size()) - 1;
+  std::vector<int> at(static_cast<std::size_t>(threads) + 1, nchunk);
+  at[0] = 0;
+  int ch = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = cost[nchunk] * t / threads;
+    while (ch < nchunk && cost[ch + 1] <= target) ++ch;
+    if (ch < nchunk && target - cost[ch] > cost[ch + 1] - target) ++ch;  // the nearer boundary
+    at[t] = std::max(ch, at[t - 1]);
+  }
+  return at;
+}
+}  // namespace
+
+// The cost of a chunk, in estimated instructions (callgrind, BENCHMARKS.md "Profile B after the
+// two levers", the blade at full depth). Pair loop: a touching pair ~430, one within the skin
+// only ~25 (touching at the rebuild stands for touching until the next). Per-particle loop and
+// half kick: a particle ~110, ~15 per pair it gathers (as i or j), and when it may touch a wall
+// ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
+// over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
+// the law). The two loops are split separately: they need not cost alike per chunk.
+void Simulation::partition_chunks() {
+  thread_chunk_.clear();
+  thread_pair_chunk_.clear();
+  const std::size_t n = p_.size();
+  // Only with lists built for these particles (choose_threads() may run before a rebuild):
+  // without a split the loops split the chunks evenly.
+  bool built = pair_begin_.size() == n + 1 && jref_begin_.size() == n + 1 &&
+               wall_any_.size() == n && wall_slot_count_.size() == n &&
+               mesh_cand_begin_.size() == walls_.size();
+  for (std::size_t k = 0; k < walls_.size() && built; ++k)
+    built = walls_[k].type != WallType::mesh || mesh_cand_begin_[k].size() == n + 1;
+  if (threads_ <= 1 || !built) return;
+  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
+  std::vector<double> pair_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
+  std::vector<double> particle_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
+  for (int ch = 0; ch < nchunk; ++ch) {
+    const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
+    double cp = 0.0, cq = 0.0;
+    for (std::size_t i = b; i < e; ++i) {
+      for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
+        const int j = pairs_[k].j;
+        const double reach = p_.radius[i] + p_.radius[j];
+        cp += norm2(p_.x[i] - p_.x[j]) < reach * reach ? 430.0 : 25.0;
+      }
+      cq += 110.0 + 15.0 * (pair_begin_[i + 1] - pair_begin_[i] + jref_begin_[i + 1] -
+                            jref_begin_[i]);
+      if (wall_any_[i] || wall_slot_count_[i] > 0) {
+        int candidates = 0;
+        for (std::size_t k = 0; k < walls_.size(); ++k)
+          if (walls_[k].type == WallType::mesh)
+            candidates += mesh_cand_begin_[k][i + 1] - mesh_cand_begin_[k][i];
+        cq += 200.0 + 70.0 * candidates + 600.0 * wall_slot_count_[i];
+      }
+    }
+    pair_cost[ch + 1] = pair_cost[ch] + cp;
+    particle_cost[ch + 1] = particle_cost[ch] + cq;
+  }
+  thread_chunk_ = split_by_cost(particle_cost, threads_);
+  thread_pair_chunk_ = split_by_cost(pair_cost, threads_);
+}
+
+std::pair<int, int> Simulation::my_chunks(const std::vector<int>& split, int nchunk) const {
+  const int team = omp_get_num_threads();
+  if (team == 1) return {0, nchunk};
+  const int t = omp_get_thread_num();
+  if (static_cast<int>(split.size()) == team + 1 && split[team] == nchunk)
+    return {split[t], split[t + 1]};
+  return {static_cast<int>(static_cast<long>(nchunk) * t / team),  // an even split
+          static_cast<int>(static_cast<long>(nchunk) * (t + 1) / team)};
 }
 
 void Simulation::set_threads(int threads) {
@@ -403,6 +503,7 @@ void Simulation::rebuild() {
   }
   x_at_build_ = p_.x;
   ++builds_;
+  partition_chunks();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -440,14 +541,19 @@ void Simulation::control_walls() {
 
 void Simulation::integrate_first_half() {
   const std::size_t n = p_.size();
+  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
   const double h = 0.5 * dt_;
   double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > PARALLEL_MIN)
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += p_.f[i] * (h / p_.mass[i]);
-    p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
-    p_.x[i] += p_.v[i] * dt_;
-    max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
+#pragma omp parallel reduction(max : max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  {
+    const auto [c0, c1] = my_chunks(thread_chunk_, nchunk);
+    const std::size_t end = std::min(n, std::size_t(c1) * FORCE_CHUNK);
+    for (std::size_t i = std::size_t(c0) * FORCE_CHUNK; i < end; ++i) {
+      p_.v[i] += p_.f[i] * (h / p_.mass[i]);
+      p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+      p_.x[i] += p_.v[i] * dt_;
+      max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
+    }
   }
   max_disp2_ = max_d2;
 }
@@ -455,7 +561,7 @@ void Simulation::integrate_first_half() {
 template <class Law>
 void Simulation::compute_forces(bool kick) {
   const std::size_t n = p_.size();
-  const std::size_t np = pairs_.size();
+  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
   const Law law{std::get<typename Law::NormalType>(law_.normal),
                 std::get<typename Law::TangentialType>(law_.tangential),
                 std::get<typename Law::RollingType>(law_.rolling),
@@ -464,45 +570,48 @@ void Simulation::compute_forces(bool kick) {
   const double dt = dt_;
   double worst = 0.0;  // largest overlap / smaller radius
 
-  // 1. Particle pairs: each pair once, results stored per pair.
-#pragma omp parallel for schedule(static) reduction(max : worst) if (np > PARALLEL_MIN_PAIRS)
-  for (std::size_t k = 0; k < np; ++k) {
-    const int i = pairs_[k].i, j = pairs_[k].j;
-    const Vec3 d = p_.x[i] - p_.x[j];
-    const double ri = p_.radius[i], rj = p_.radius[j];
-    const double dist2 = norm2(d);
-    if (dist2 >= (ri + rj) * (ri + rj)) {
-      pair_history_[k] = {};
-      pair_force_[k] = {};
-      pair_torque_i_[k] = {};
-      pair_torque_j_[k] = {};
-      pair_fn_[k] = pair_ft2_[k] = 0.0;
-      continue;
+  // 1. Particle pairs: each pair once, results stored per pair; by chunks of their particle i.
+#pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  {
+    const auto [c0, c1] = my_chunks(thread_pair_chunk_, nchunk);
+    const int k_end = pair_begin_[std::min(n, std::size_t(c1) * FORCE_CHUNK)];
+    for (int k = pair_begin_[std::size_t(c0) * FORCE_CHUNK]; k < k_end; ++k) {
+      const int i = pairs_[k].i, j = pairs_[k].j;
+      const Vec3 d = p_.x[i] - p_.x[j];
+      const double ri = p_.radius[i], rj = p_.radius[j];
+      const double dist2 = norm2(d);
+      if (dist2 >= (ri + rj) * (ri + rj)) {
+        pair_history_[k] = {};
+        pair_force_[k] = {};
+        pair_torque_i_[k] = {};
+        pair_torque_j_[k] = {};
+        pair_fn_[k] = pair_ft2_[k] = 0.0;
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const double overlap = ri + rj - dist;
+      worst = std::max(worst, overlap / std::min(ri, rj));
+      const ContactPoint cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i],
+                                                                   body(i), body(j), wc, dt);
+      const ContactOutput out =
+          law.apply(pair_params(p_.material[i], p_.material[j]), cp.state, pair_history_[k]);
+      pair_force_[k] = out.force;
+      pair_torque_i_[k] = cross(cp.arm_i, out.force) + out.torque;
+      pair_torque_j_[k] = cross(cp.arm_j, -out.force) - out.torque;
+      pair_fn_[k] = out.f_normal;
+      pair_ft2_[k] = out.f_tangential2;  // its root is taken in contacts()
     }
-    const double dist = std::sqrt(dist2);
-    const double overlap = ri + rj - dist;
-    worst = std::max(worst, overlap / std::min(ri, rj));
-    const ContactPoint cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i],
-                                                                 body(i), body(j), wc, dt);
-    const ContactOutput out =
-        law.apply(pair_params(p_.material[i], p_.material[j]), cp.state, pair_history_[k]);
-    pair_force_[k] = out.force;
-    pair_torque_i_[k] = cross(cp.arm_i, out.force) + out.torque;
-    pair_torque_j_[k] = cross(cp.arm_j, -out.force) - out.torque;
-    pair_fn_[k] = out.f_normal;
-    pair_ft2_[k] = out.f_tangential2;  // its root is taken in contacts()
   }
 
   // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.
   //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
   //    sums do not depend on the thread count or on which thread took which chunk.
   const std::size_t nw = walls_.size();
-  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
   const double h = 0.5 * dt;
   long bad = -1;
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : worst, bad) if (nchunk > 2)
-  for (int ch = 0; ch < nchunk; ++ch) {
+#pragma omp parallel reduction(max : worst, bad) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
     WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
     const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
     for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/contact/law_registry.hpp"
@@ -38,11 +39,21 @@ struct ContactRecord {
   double f_tangential = 0.0;  ///< N
 };
 
+/// The thread count `--threads 0` picks: one per Simulation::PARTICLES_PER_THREAD particles, at
+/// least one, and no more than the cores free -- `cores` less `load_average` (the 1-minute load
+/// average, rounded): a thread that shares its core with another job stalls every barrier of
+/// the step (BENCHMARKS.md: a 420-sphere run, 6.3 s on one thread, 45 s on two beside a
+/// 2-thread job).
+int automatic_threads(std::size_t particles, int cores, double load_average);
+
 class Simulation {
  public:
   explicit Simulation(SimulationOptions options);
 
-  static constexpr std::size_t PARTICLES_PER_THREAD = 4000;
+  /// `--threads 0`: one thread per this many particles (BENCHMARKS.md, "Two threads that help":
+  /// on the 2-core VM, box beds of 500 / 1,000 / 2,000 spheres ran 0.96x / 1.23x / 1.43x as fast
+  /// on two threads as on one, the FT4 bed of 1,512 1.53x).
+  static constexpr std::size_t PARTICLES_PER_THREAD = 500;
   /// Threads the force loop uses (set when the simulation is initialised).
   int threads() const { return threads_; }
   /// Sets SimulationOptions::threads (0 = automatic) of an existing simulation, e.g. a copy of
@@ -192,6 +203,14 @@ class Simulation {
   std::vector<std::uint8_t> wall_any_;    // per particle: may touch any wall (rebuild())
 
   std::vector<WallLoad> chunk_loads_;
+  // Chunks of FORCE_CHUNK particles each thread of the step's loops takes: thread t takes
+  // [split[t], split[t + 1]), contiguous and of about equal estimated cost, in the half kick and
+  // the per-particle loop (thread_chunk_) and in the pair loop (thread_pair_chunk_); set at
+  // rebuilds and when the thread count changes; results do not depend on them.
+  std::vector<int> thread_chunk_, thread_pair_chunk_;
+  void partition_chunks();
+  /// This thread's chunks in a step loop's parallel region (all of them when it runs alone).
+  std::pair<int, int> my_chunks(const std::vector<int>& split, int nchunk) const;
 };
 
 }  // namespace ft4dem::dem

@@ -81,17 +81,37 @@ bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 // The same scene (5000 spheres settling in a box with friction, CDT rolling friction, SJKR
 // cohesion and a rotating paddle mesh) gives bitwise-identical positions, velocities, spins
 // and paddle loads with 1 and 2 OpenMP threads.
-TEST(PhysicsDeterminism, OneAndTwoThreadsBitwiseIdentical) {
+// Three threads too: the step's loops split the particles into one contiguous run of chunks per
+// thread by estimated cost, and an uneven split must not change a bit either.
+TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
   const int saved = omp_get_max_threads();
   const Snapshot one = settle(1);
-  const Snapshot two = settle(2);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    const Snapshot many = settle(threads);
+    EXPECT_TRUE(bitwise_equal(one.x, many.x));
+    EXPECT_TRUE(bitwise_equal(one.v, many.v));
+    EXPECT_TRUE(bitwise_equal(one.w, many.w));
+    EXPECT_TRUE(one.load_f == many.load_f);
+    EXPECT_TRUE(one.load_t == many.load_t);
+  }
   omp_set_num_threads(saved);
-  EXPECT_TRUE(bitwise_equal(one.x, two.x));
-  EXPECT_TRUE(bitwise_equal(one.v, two.v));
-  EXPECT_TRUE(bitwise_equal(one.w, two.w));
-  EXPECT_TRUE(one.load_f == two.load_f);
-  EXPECT_TRUE(one.load_t == two.load_t);
   EXPECT_GT(norm(one.load_t), 0.0) << "the paddle must touch spheres";
+}
+
+// --threads 0: one thread per PARTICLES_PER_THREAD particles, at least one, at most the cores
+// the load average leaves free.
+TEST(PhysicsDeterminism, AutomaticThreadCountFollowsParticlesAndFreeCores) {
+  const std::size_t per = Simulation::PARTICLES_PER_THREAD;
+  EXPECT_EQ(dem::automatic_threads(10, 2, 0.0), 1);
+  EXPECT_EQ(dem::automatic_threads(2 * per - 1, 2, 0.0), 1);
+  EXPECT_EQ(dem::automatic_threads(2 * per, 2, 0.0), 2);
+  EXPECT_EQ(dem::automatic_threads(100 * per, 2, 0.1), 2);  // at most the cores
+  EXPECT_EQ(dem::automatic_threads(100 * per, 8, 0.0), 8);
+  EXPECT_EQ(dem::automatic_threads(100 * per, 2, 1.2), 1);  // one core busy
+  EXPECT_EQ(dem::automatic_threads(100 * per, 2, 5.0), 1);  // overloaded: still one
+  EXPECT_EQ(dem::automatic_threads(100 * per, 8, 2.6), 5);
+  EXPECT_EQ(dem::automatic_threads(100 * per, 2, std::nan("")), 2);  // no load average
 }
 
 // Far too large a time step for the stiffness: two glass spheres at 10 m/s with dt = 20 x the
