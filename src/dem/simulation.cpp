@@ -568,7 +568,10 @@ void Simulation::compute_forces(bool kick) {
                 std::get<typename Law::CohesionType>(law_.cohesion)};
   const WallConventions& wc = options_.wall;
   const double dt = dt_;
-  double worst = 0.0;  // largest overlap / smaller radius
+  // The largest overlap / smaller radius, where it may pass the limit: the ratio's division is
+  // taken only for overlaps beyond a hair less than the limit (the same diagnosis, bit for bit).
+  double worst = 0.0;
+  const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
 
   // 1. Particle pairs: each pair once, results stored per pair; by chunks of their particle i.
 #pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
@@ -590,7 +593,8 @@ void Simulation::compute_forces(bool kick) {
       }
       const double dist = std::sqrt(dist2);
       const double overlap = ri + rj - dist;
-      worst = std::max(worst, overlap / std::min(ri, rj));
+      if (overlap > near_limit * std::min(ri, rj))
+        worst = std::max(worst, overlap / std::min(ri, rj));
       const ContactPoint cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i],
                                                                    body(i), body(j), wc, dt);
       const ContactOutput out =
@@ -630,11 +634,14 @@ void Simulation::compute_forces(bool kick) {
       p_.t[i] = t;
       // Most particles of a bed are near no wall and hold no wall contact: no call for them.
       if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
-        wall_contacts(law, static_cast<int>(i), loads, worst);
+        wall_contacts(law, static_cast<int>(i), loads, near_limit, worst);
       if (!kick) continue;
       p_.v[i] += p_.f[i] * (h / p_.mass[i]);
       p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
-      if (!is_finite(p_.x[i]) || !is_finite(p_.v[i]) || !is_finite(p_.w[i]))
+      // One test of the sum: a NaN or an infinity in any component makes it non-finite (a
+      // finite state overflows it only beyond ~1e307 m or m/s).
+      const Vec3 sum = p_.x[i] + p_.v[i] + p_.w[i];
+      if (!std::isfinite(sum.x + sum.y + sum.z))
         bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
     }
   }
@@ -651,7 +658,8 @@ void Simulation::compute_forces(bool kick) {
 }
 
 template <class Law>
-void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& worst) {
+void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double near_limit,
+                               double& worst) {
   // Called only for a particle that may touch a wall or holds a wall contact (wall_any_).
   const std::uint32_t near = wall_near_[i];
   const std::size_t nw = walls_.size();
@@ -746,7 +754,7 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double& w
     wall_body.point = fc.point;
     const ContactPoint cp = make_contact_with<Partner::wall>(fc.normal, fc.overlap, x, body(i),
                                                              wall_body, options_.wall, dt_);
-    worst = std::max(worst, fc.overlap / r);
+    if (fc.overlap > near_limit * r) worst = std::max(worst, fc.overlap / r);
     const ContactOutput out =
         law.apply(pair_params(p_.material[i], w.material), cp.state, ns.history);
     f += out.force;

@@ -149,7 +149,8 @@ class Simulation {
   template <class Law>
   void compute_forces(bool kick);
   template <class Law>
-  void wall_contacts(const Law& law, int i, WallLoad* chunk_loads, double& worst_fraction);
+  void wall_contacts(const Law& law, int i, WallLoad* chunk_loads, double near_limit,
+                     double& worst_fraction);
   /// Particle i as a contact body.
   ContactBody body(int i) const {
     return {p_.v[i], p_.w[i], p_.radius[i], p_.mass[i], p_.inertia[i], {}};
