@@ -122,7 +122,7 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", args->runner.threads,
                   "threads for all simulations of this process together (default: its CPUs)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
   cmd->add_option("--surrogate", args->surrogate,
                   "gp (Gaussian processes, sequential design) or eq14 (the reduced Eq. 14 model of `analyze` "
                   "fitted to finished runs: [design] reuse or an earlier calibration in DIR; runs nothing)")

@@ -18,7 +18,7 @@ void add_run_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", out, "output folder")->required();
-  cmd->add_option("--threads", threads, "OpenMP threads (0 = automatic: one per 500 particles, at most the cores the load average leaves free)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", threads, "OpenMP threads (0 = automatic: one per 500 particles, at most the cores the load average leaves free)")->check(CLI::Range(0, 4096));
   cmd->add_flag("--quiet", quiet, "no progress bar");
   cmd->add_flag("--fresh", fresh, "ignore a checkpoint in the output folder and start again");
   cmd->callback([] {

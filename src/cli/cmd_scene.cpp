@@ -15,7 +15,7 @@ void add_scene_command(CLI::App& app) {
   static bool quiet = false;
   cmd->add_option("file", file, "scene TOML file (see examples/scenes/)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", out, "output folder")->required();
-  cmd->add_option("--threads", threads, "OpenMP threads (0 = automatic: one per 500 particles, at most the cores the load average leaves free)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", threads, "OpenMP threads (0 = automatic: one per 500 particles, at most the cores the load average leaves free)")->check(CLI::Range(0, 4096));
   cmd->add_flag("--quiet", quiet, "no progress on stderr");
   cmd->callback([] {
     dem::SceneRun run;

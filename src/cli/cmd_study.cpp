@@ -23,7 +23,7 @@ void add_study_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", opt.threads,
                   "threads for all points of this process together (default: its CPUs)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
   cmd->add_option("--point", opt.point,
                   "run only this point (1-based; for Slurm array jobs, then `ft4dem collect`)")
       ->check(CLI::PositiveNumber);

@@ -30,6 +30,9 @@ constexpr int CHUNK = 512;  // particles per chunk of the mesh candidate search 
 // moved most particles between the cores on every step, made two threads slower than one
 // (BENCHMARKS.md, "Two threads that help").
 constexpr int FORCE_CHUNK = 64;
+int chunk_count(std::size_t particles) {
+  return static_cast<int>((particles + FORCE_CHUNK - 1) / FORCE_CHUNK);
+}
 // Below this many items a loop runs on one thread: a parallel region costs more than it saves.
 constexpr std::size_t PARALLEL_MIN = 4096;
 // Below this many chunks the step's loops run on one thread.
@@ -116,7 +119,7 @@ void Simulation::partition_chunks() {
   for (std::size_t k = 0; k < walls_.size() && built; ++k)
     built = walls_[k].type != WallType::mesh || mesh_cand_begin_[k].size() == n + 1;
   if (threads_ <= 1 || !built) return;
-  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
+  const int nchunk = chunk_count(n);
   std::vector<double> pair_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
   std::vector<double> particle_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
   for (int ch = 0; ch < nchunk; ++ch) {
@@ -541,7 +544,7 @@ void Simulation::control_walls() {
 
 void Simulation::integrate_first_half() {
   const std::size_t n = p_.size();
-  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
+  const int nchunk = chunk_count(n);
   const double h = 0.5 * dt_;
   double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
 #pragma omp parallel reduction(max : max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
@@ -561,7 +564,7 @@ void Simulation::integrate_first_half() {
 template <class Law>
 void Simulation::compute_forces(bool kick) {
   const std::size_t n = p_.size();
-  const int nchunk = static_cast<int>((n + FORCE_CHUNK - 1) / FORCE_CHUNK);
+  const int nchunk = chunk_count(n);
   const Law law{std::get<typename Law::NormalType>(law_.normal),
                 std::get<typename Law::TangentialType>(law_.tangential),
                 std::get<typename Law::RollingType>(law_.rolling),

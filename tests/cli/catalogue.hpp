@@ -52,6 +52,9 @@ inline std::vector<Case> cases() {
   return {
       {"cli_unknown_command", {}, {"frobnicate"}, 2,
        {"unknown command \"frobnicate\"", "run", "study"}},
+      {"cli_threads_out_of_range", {{"run.toml", ""}},
+       {"run", "{d}/run.toml", "--out", "{d}/out", "--threads", "-1"}, 2,
+       {"--threads: Value -1 not in range 0 to 4096"}},
       {"study_file_missing", {}, {"study", "{d}/nothing.toml", "--out", "{d}/out"}, 2,
        {"{d}/nothing.toml: configuration file not found"}},
       {"design_file_missing", {}, {"design", "{d}/nothing.toml", "--out", "{d}/out"}, 2,
