@@ -16,9 +16,10 @@
 // depth -- it ends the benchmark where the BFE stroke ends -- with the spheres it would cut
 // removed, then turning and descending at the stroke's rates: FT4_WARM_STEPS steps (at least
 // FT4_WARM_TIME) to engage the bed, then FT4_ITERS x FT4_STEPS_PER_ITER timed steps (a fixed
-// count: the same work every run, so callgrind's instruction counts compare builds). Coarse generated blade, and the reference
-// STL when present (FT4DEM_REFERENCE_STL, default /work/shared/reference/ft4-blade-48mm.stl; the
-// project does not ship it, so the case is skipped with a message when it is absent). Beside
+// count: the same work every run, so callgrind's instruction counts compare builds). Coarse
+// generated blade, and the reference STL when present (FT4DEM_REFERENCE_STL, default
+// /work/shared/reference/ft4-blade-48mm.stl; the project does not ship it, so the case is
+// skipped with a message when it is absent). Beside
 // the default deck, three variants with the coarse blade (ft4_deck_doc): spheres of 2 mm (13,600
 // inserted), and the particles' Y at 2e9 and 2e11 Pa (the rate at each stiffness of the paper's
 // design; the stiffest bed's settling takes ~2 million steps, most of `make bench`'s time).
@@ -493,7 +494,8 @@ void BM_Ft4(benchmark::State& state) {
   state.counters["pairs_per_particle"] = static_cast<double>(sim.pair_count()) / np;
   state.counters["threads"] = sim.threads();
   state.counters["time_step_s"] = sim.time_step();
-  state.SetLabel(std::string(FT4_DECK_NAMES[deck_kind]) + (kind == 0 ? " coarse" : " reference-stl"));
+  state.SetLabel(std::string(FT4_DECK_NAMES[deck_kind]) +
+                 (kind == 0 ? " coarse" : " reference-stl"));
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ class Simulation {
 
   /// `--threads 0`: one thread per this many particles (BENCHMARKS.md, "Two threads that help":
   /// on the 2-core VM, box beds of 500 / 1,000 / 2,000 spheres ran 0.96x / 1.23x / 1.43x as fast
-  /// on two threads as on one, the FT4 bed of 1,512 1.53x).
+  /// on two threads as on one, the FT4 bed of 1,512 1.63x).
   static constexpr std::size_t PARTICLES_PER_THREAD = 500;
   /// Threads the force loop uses (set when the simulation is initialised).
   int threads() const { return threads_; }
