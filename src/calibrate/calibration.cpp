@@ -62,15 +62,12 @@ bool read_values(const std::string& folder, const std::vector<Measurement>& ms, 
   try {
     const auto j = nlohmann::json::parse(read_text(folder + "/summary.json"));
     for (std::size_t i = 0; i < ms.size(); ++i) {
-      if (!j.contains(ms[i].key) || !j[ms[i].key].is_number()) {
-        why = folder + "/summary.json has no number \"" + ms[i].key + "\"";
+      const std::optional<double> v = summary_value(j, ms[i].key, why);
+      if (!v) {
+        why = folder + "/summary.json " + why;
         return false;
       }
-      values[i] = j[ms[i].key].get<double>();
-      if (!std::isfinite(values[i])) {
-        why = folder + "/summary.json: \"" + ms[i].key + "\" is not finite";
-        return false;
-      }
+      values[i] = *v;
     }
   } catch (const std::exception& e) {
     why = folder + "/summary.json cannot be read: " + e.what();

@@ -43,8 +43,54 @@ const std::vector<SummaryField>& summary_fields() {
       // The split bed's height is fixed, so its mass and bulk density are one measurement.
       {"bed_mass_kg", "bulk density", "kg"},
       {"bulk_density_kg_per_m3", "bulk density", "kg/m3"},
+      // The stability and variable flow rate programme's indices (docs/ft4.md). Its BFE, SE and
+      // CBD are also the top-level BFE_J, SE_J, SE_mJ_per_g and bulk_density_kg_per_m3.
+      {"programme.SI", "SI", "1", "SI"},
+      {"programme.FRI", "FRI", "1", "FRI"},
+      {"programme.BFE_J", "BFE", "J", "BFE"},
+      {"programme.SE_J", "SE", "J", "SE"},
+      {"programme.SE_mJ_per_g", "SE", "mJ/g", "SE"},
+      {"programme.CBD_kg_per_m3", "bulk density", "kg/m3", "CBD"},
   };
   return fields;
+}
+
+const SummaryField* summary_field(const std::string& key) {
+  for (const auto& f : summary_fields())
+    if (key == f.key) return &f;
+  return nullptr;
+}
+
+std::optional<double> summary_value(const nlohmann::json& summary, const std::string& key,
+                                    std::string& why) {
+  const nlohmann::json* at = &summary;
+  std::size_t from = 0;
+  for (std::size_t dot; (dot = key.find('.', from)) != std::string::npos; from = dot + 1) {
+    const std::string part = key.substr(from, dot - from);
+    if (!at->is_object() || !at->contains(part) || !(*at)[part].is_object()) {
+      why = "has no \"" + key.substr(0, dot) + "\" object (\"" + key + "\" is in the summary of a " +
+            "stability_vfr programme)";
+      return std::nullopt;
+    }
+    at = &(*at)[part];
+  }
+  const std::string leaf = key.substr(from);
+  if (!at->is_object() || !at->contains(leaf) || !(*at)[leaf].is_number()) {
+    why = "has no number \"" + key + "\"";
+    const SummaryField* f = summary_field(key);
+    if (f && *f->programme_index && at->contains("not_formed") && (*at)["not_formed"].is_object() &&
+        (*at)["not_formed"].contains(f->programme_index) &&
+        (*at)["not_formed"][f->programme_index].is_string())
+      why += ": the programme did not form " + std::string(f->programme_index) + ": " +
+             (*at)["not_formed"][f->programme_index].get<std::string>();
+    return std::nullopt;
+  }
+  const double v = (*at)[leaf].get<double>();
+  if (!std::isfinite(v)) {
+    why = "holds a non-finite \"" + key + "\"";
+    return std::nullopt;
+  }
+  return v;
 }
 
 std::uint64_t fnv1a(const std::string& text, std::uint64_t h) {
@@ -87,9 +133,8 @@ CalibrationInput read_calibration(const std::string& path) {
   for (auto& t : measurement_tables) {
     Measurement m;
     m.key = t.get_string("key");
-    const SummaryField* field = nullptr;
-    for (const auto& f : summary_fields())
-      if (m.key == f.key) field = &f;
+    m.where = t.where("key");
+    const SummaryField* field = summary_field(m.key);
     t.require(field != nullptr, "key",
               "\"" + m.key + "\" is not a measurable summary.json field; allowed are " + allowed_keys());
     m.quantity = field->quantity;

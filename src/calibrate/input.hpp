@@ -4,8 +4,11 @@
 /// keys with value and sd), the budget, and the options of the design, surrogate, likelihood,
 /// MCMC and stopping rule. docs/calibration.md lists every key.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "calibrate/gp.hpp"
 #include "calibrate/mcmc.hpp"
@@ -15,15 +18,25 @@
 namespace ft4dem::calibrate {
 
 /// A summary.json field that can be a measurement: its key, the quantity it measures (two keys
-/// of one quantity are the same measurement in other units) and its unit.
+/// of one quantity are the same measurement in other units) and its unit. A dotted key
+/// ("programme.SI") names a field inside an object of summary.json.
 struct SummaryField {
   const char* key;
   const char* quantity;
   const char* unit;
+  const char* programme_index = "";  ///< the FT4 programme's index it is (ft4/indices.hpp), or ""
 };
-/// The measurable fields of `ft4dem run`'s summary.json (src/ft4/run.cpp writes them; a test
-/// in tests/ft4 checks every one is in a real run's summary.json).
+/// The measurable fields of `ft4dem run`'s summary.json (src/ft4/summary.cpp writes them; the
+/// programme's indices only where the run is a stability_vfr programme that forms them).
 const std::vector<SummaryField>& summary_fields();
+/// The field of a measurement's key (nullptr if it is none).
+const SummaryField* summary_field(const std::string& key);
+
+/// The number a measurement's key names in a parsed summary.json, following a dotted key into
+/// its object; nullopt, with why it has none in `why` (for a programme's index that it could
+/// not form, the programme's own reason from its "not_formed"), when it holds no finite number.
+std::optional<double> summary_value(const nlohmann::json& summary, const std::string& key,
+                                    std::string& why);
 
 enum class InitialDesign { sobol, lhs };
 enum class CorrelationMode { runs, none, fixed };

@@ -21,6 +21,7 @@ struct Measurement {
   std::string key;       ///< summary.json key, e.g. BFE_mJ_per_g
   std::string quantity;  ///< what it measures, e.g. BFE (two keys of one quantity are refused)
   std::string unit;      ///< of value and sd
+  std::string where;     ///< file:line: measurements[k].key, for messages
   double value = 0;
   double sd = 0;
   double discrepancy_sd = 0;  ///< model discrepancy, same unit (0: none)

@@ -2,7 +2,9 @@
 // summary.json quantities: an initial design, then rounds of surrogate -> posterior -> next
 // batch through the study runner (as `study`: --jobs, mpirun, Slurm array tasks with --point).
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "calibrate/calibration.hpp"
@@ -10,6 +12,8 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "doe/runner.hpp"
+#include "ft4/config.hpp"
+#include "ft4/indices.hpp"
 
 namespace ft4dem::cli {
 
@@ -34,6 +38,21 @@ std::string array_list(const std::vector<int>& ids) {
   return s;
 }
 
+/// A measurement that is one of the FT4 programme's indices needs a base configuration whose
+/// programme forms it: refused before anything runs, with the programme's reason.
+void check_programme_measurements(const calibrate::CalibrationInput& in) {
+  std::optional<std::map<std::string, std::string>> unformed;
+  for (const auto& m : in.measurements) {
+    const calibrate::SummaryField* f = calibrate::summary_field(m.key);
+    if (!f || !*f->programme_index) continue;
+    if (!unformed) unformed = ft4::indices_not_formed(ft4::read_ft4_config(in.base));
+    const auto it = unformed->find(f->programme_index);
+    if (it != unformed->end())
+      throw InputError(m.where + ": \"" + m.key + "\" is an index that the base configuration " +
+                       in.base + " cannot form: " + it->second);
+  }
+}
+
 /// --point I: one recorded point, as a Slurm array task.
 void run_one_point(const calibrate::CalibrationInput& in, const CalibrateArgs& a, const doe::MpiSession& mpi) {
   const auto points = calibrate::recorded_points(in, a.out_dir);
@@ -50,6 +69,7 @@ void run_one_point(const calibrate::CalibrationInput& in, const CalibrateArgs& a
 void run(const CalibrateArgs& a) {
   const doe::MpiSession mpi;
   const calibrate::CalibrationInput in = calibrate::read_calibration(a.file);
+  check_programme_measurements(in);
   doe::RunnerOptions ro = a.runner;
   ro.progress = !a.quiet;
   ro.prepare_only = a.prepare;

@@ -70,4 +70,18 @@ ProgrammeIndices stability_vfr_indices(const Ft4Config& c, const std::vector<Sta
   return out;
 }
 
+std::map<std::string, std::string> indices_not_formed(const Ft4Config& c) {
+  if (c.protocol_method != "stability_vfr") {
+    const std::string method = c.protocol_method.empty() ? "stages" : c.protocol_method;
+    const std::string why = "the configuration runs no stability and variable flow rate "
+                            "programme ([protocol] method = \"" + method +
+                            "\"; set method = \"stability_vfr\", as examples/ft4_stability_vfr.toml)";
+    return {{"BFE", why}, {"SI", why}, {"FRI", why}, {"SE", why}, {"CBD", why}};
+  }
+  // Every traverse with a nonzero energy: what is left unformed is the programme's shape.
+  std::vector<StageResult> stages(c.stages.size());
+  for (StageResult& s : stages) s.energy = 1.0;
+  return stability_vfr_indices(c, stages, 1.0, 1.0).not_formed;
+}
+
 }  // namespace ft4dem::ft4

@@ -36,4 +36,9 @@ struct ProgrammeIndices {
 ProgrammeIndices stability_vfr_indices(const Ft4Config& c, const std::vector<StageResult>& stages,
                                        double bed_mass, double bed_volume);
 
+/// The indices a configuration's programme cannot form whatever its energies (index -> why):
+/// every one of them when c is no stability_vfr programme. What `ft4dem calibrate` checks before
+/// it runs anything, when a measurement is one of them.
+std::map<std::string, std::string> indices_not_formed(const Ft4Config& c);
+
 }  // namespace ft4dem::ft4

@@ -1,7 +1,8 @@
 // A stand-in for `ft4dem run CONFIG --out DIR --threads T --quiet` behind the study runner in
 // the calibration command's tests: DIR/summary.json holds the stand-in's two quantities
 // (tests/calibrate/stand_in.hpp, function smooth2, replicate 0) at the configuration's
-// interactions[0].friction and rolling_friction, with the bed noise of its bed.seed.
+// interactions[0].friction and rolling_friction, with the bed noise of its bed.seed; its
+// "programme" object holds the second quantity again as "SI" (a nested key to measure).
 //   CALIB_FAKE_SLEEP=0.2     sleep before finishing (s)
 //   CALIB_FAKE_FAIL=003,005  fail (exit 3) in those point folders
 #include <chrono>
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   j["BFE_J"] = y[0] * mass_kg;  // mJ/g x 100 g / 1000
   j["SE_J"] = y[1] * mass_kg;
   j["bed_mass_kg"] = mass_kg;
+  j["programme"] = {{"method", "stability_vfr"}, {"SI", y[1]}, {"not_formed", nlohmann::json::object()}};
   j["particles"] = 1000;
   j["wall_time_s"] = 0.0;
   const std::string tmp = dir + "/summary.json.tmp";

@@ -185,6 +185,33 @@ TEST(CalibrateCommand, RunsThroughTheStudyRunnerAndWritesARunnableBestEstimate) 
   for (const auto& s : ce.at("surrogates")) EXPECT_EQ(s.at("kind"), "eq14");
 }
 
+TEST(CalibrateCommand, AProgrammeIndexIsReadFromTheRunsNestedSummary) {
+  // The stand-in's second quantity measured as programme.SI (the fake runner writes it there as
+  // well) on a stability_vfr base: the same numbers as SE_mJ_per_g at the top level, so the same
+  // simulations and the same posterior.
+  const std::string top = make_calibration("index_top");
+  const std::string nested = make_calibration("index_nested");
+  std::string base = ft4test::tiny_config();
+  base.replace(base.find("[protocol]\n"), 11, "[protocol]\nmethod = \"stability_vfr\"\n");
+  ft4test::write_text(nested + "/base.toml", base);
+  std::string cal = ft4test::slurp(nested + "/cal.toml");
+  const std::string se = "key = \"SE_mJ_per_g\"";
+  cal.replace(cal.find(se), se.size(), "key = \"programme.SI\"");
+  ft4test::write_text(nested + "/cal.toml", cal);
+  const json a = reference(top), b = reference(nested);
+  ASSERT_TRUE(b.is_object());
+  EXPECT_EQ(b.at("simulations").size(), a.at("simulations").size());
+  for (const auto& s : b.at("simulations")) EXPECT_TRUE(s.at("results").contains("programme.SI")) << s.dump();
+  EXPECT_EQ(first_difference(a.at("posterior").at("estimates"), b.at("posterior").at("estimates")), "");
+  EXPECT_EQ(a.at("posterior").at("map"), b.at("posterior").at("map"));
+  // A stages base cannot form SI: refused before anything runs.
+  ft4test::write_text(nested + "/base.toml", ft4test::tiny_config());
+  const auto r = ft4test::run_cli(calibrate_args(nested, {}, "cal.toml"), nested + "/refused.log", {RUNNER_ENV});
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("\"programme.SI\" is an index that the base configuration"), std::string::npos)
+      << r.output;
+}
+
 TEST(CalibrateCommand, KilledAndResumedEndsWithTheSamePosterior) {
   const std::string dir = make_calibration("killed");
   const json ref = reference(dir);

@@ -113,6 +113,24 @@ TEST(Ft4Programme, ShortenedMethodAndItsBadInput) {
   EXPECT_FALSE(ft4dem::is_traverse_phase("shear_3000Pa"));
 }
 
+TEST(Ft4Programme, IndicesAProgrammeCannotFormAreKnownFromItsConfiguration) {
+  // What `ft4dem calibrate` checks before it runs a measurement that is one of the indices.
+  EXPECT_TRUE(ft4dem::ft4::indices_not_formed(
+                  config_of("full", tiny_with_protocol("method = \"stability_vfr\"")))
+                  .empty());
+  const auto stages = ft4dem::ft4::indices_not_formed(config_of("stages", ft4test::tiny_config()));
+  ASSERT_EQ(stages.size(), 5u);
+  EXPECT_NE(stages.at("SI").find("method = \"stages\""), std::string::npos) << stages.at("SI");
+  EXPECT_NE(stages.at("CBD").find("stability_vfr"), std::string::npos);
+  const auto two = ft4dem::ft4::indices_not_formed(
+      config_of("two", tiny_with_protocol("method = \"stability_vfr\"\nstability_tests = 2\n"
+                                          "flow_rate_tip_speeds = [0.1, 0.04]")));
+  EXPECT_EQ(two.size(), 4u);  // BFE, SI, SE and FRI; CBD is always formed
+  EXPECT_EQ(two.count("CBD"), 0u);
+  EXPECT_NE(two.at("SI").find("stability_tests = 2"), std::string::npos) << two.at("SI");
+  EXPECT_NE(two.at("FRI").find("ends at 0.01 m/s"), std::string::npos) << two.at("FRI");
+}
+
 TEST(Ft4Programme, IndicesFollowTheirDefinitions) {
   const auto c = config_of("ix", tiny_with_protocol("method = \"stability_vfr\"\nconditioning = false"));
   ASSERT_EQ(c.stages.size(), 22u);
