@@ -12,6 +12,7 @@ add_dependencies(test_calibrate ft4dem calib_fake_runner)
 find_program(FT4DEM_MPIRUN NAMES mpirun)
 target_compile_definitions(test_calibrate PRIVATE
   TEST_TMP_BASE="${CMAKE_CURRENT_BINARY_DIR}"
+  FT4DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FT4DEM_EXE="$<TARGET_FILE:ft4dem>"
   CALIB_FAKE_RUNNER="$<TARGET_FILE:calib_fake_runner>"
   MPIRUN="${FT4DEM_MPIRUN}")

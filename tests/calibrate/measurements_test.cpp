@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "calibrate/input.hpp"
+#include "ft4/config.hpp"
+#include "ft4/indices.hpp"
 
 using ft4dem::calibrate::summary_field;
 using ft4dem::calibrate::summary_value;
@@ -47,4 +49,14 @@ TEST(CalibrateMeasurements, AMissingNumberSaysWhy) {
   const json text = json::parse(R"({"programme": {"SI": "0.9"}})");
   EXPECT_FALSE(summary_value(text, "programme.SI", why));
   EXPECT_EQ(why, "has no number \"programme.SI\"");
+}
+
+TEST(CalibrateMeasurements, TheProgrammeExampleMeasuresFiveNumbersItsBaseForms) {
+  const auto in = ft4dem::calibrate::read_calibration(
+      std::string(FT4DEM_SOURCE_DIR) + "/examples/calibrate_known_truth_programme.toml");
+  ASSERT_EQ(in.measurements.size(), 5u);
+  EXPECT_EQ(in.measurements[2].key, "programme.SI");
+  EXPECT_EQ(in.measurements[3].key, "programme.FRI");
+  EXPECT_EQ(in.truth.size(), 2u);
+  EXPECT_TRUE(ft4dem::ft4::indices_not_formed(ft4dem::ft4::read_ft4_config(in.base)).empty());
 }
