@@ -469,7 +469,7 @@ void BM_Ft4(benchmark::State& state) {
   sim.remove_particles(keep);
   const int bw = sim.add_wall(std::move(blade));
   sim.run(warm);
-  const long s0 = sim.step_count();
+  const long s0 = sim.step_count(), b0 = sim.neighbor_builds();
   const double c0 = process_cpu_s();
 #ifdef FT4DEM_CALLGRIND
   CALLGRIND_START_INSTRUMENTATION;  // under valgrind --instr-atstart=no: the timed steps only
@@ -494,6 +494,8 @@ void BM_Ft4(benchmark::State& state) {
   state.counters["pairs_per_particle"] = static_cast<double>(sim.pair_count()) / np;
   state.counters["threads"] = sim.threads();
   state.counters["time_step_s"] = sim.time_step();
+  state.counters["skin_m"] = sim.skin();  // at the end (adaptive unless the deck fixes it)
+  state.counters["steps_per_build"] = steps / static_cast<double>(sim.neighbor_builds() - b0);
   state.SetLabel(std::string(FT4_DECK_NAMES[deck_kind]) +
                  (kind == 0 ? " coarse" : " reference-stl"));
 }

@@ -92,7 +92,7 @@ void read_law_options(io::ConfigTable& s, SimulationOptions& o) {
   o.wall.lever_arm = arm == "half_overlap" ? WallLeverArm::half_overlap : WallLeverArm::surface_point;
   o.rolling_reaction_on_walls = s.get_bool("rolling_reaction_on_walls", o.rolling_reaction_on_walls);
   o.skin = s.get_double("skin", o.skin);
-  s.require(o.skin >= 0.0, "skin", "must be >= 0 m (0 = half the smallest radius)");
+  s.require(o.skin >= 0.0, "skin", "must be >= 0 m (0 = adaptive: chosen at each neighbour rebuild)");
   o.max_overlap_fraction = s.get_double("max_overlap_fraction", o.max_overlap_fraction);
   s.require(o.max_overlap_fraction > 0.0 && o.max_overlap_fraction < 1.0, "max_overlap_fraction",
             "must be in (0, 1)");

@@ -339,9 +339,7 @@ void Simulation::initialize() {
                          "\" and \"" + materials_[w.material].name + "\" (wall \"" + w.name +
                          "\")");
   }
-  double r_min = std::numeric_limits<double>::infinity();
-  for (double r : p_.radius) r_min = std::min(r_min, r);
-  skin_ = options_.skin > 0.0 ? options_.skin : 0.5 * (std::isfinite(r_min) ? r_min : 1.0);
+  skin_ = initial_skin();
   choose_law();
   if (wall_slot_count_.size() != p_.size()) {
     wall_slots_.resize(p_.size() * MAX_WALL_CONTACTS);
@@ -381,6 +379,47 @@ bool Simulation::needs_rebuild() const {
     if (max_d + wall_d > skin_) return true;
   }
   return false;
+}
+
+double Simulation::initial_skin() const {
+  if (options_.skin > 0.0) return options_.skin;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) r_min = std::min(r_min, r);
+  return SKIN_START * (std::isfinite(r_min) ? r_min : 1.0);
+}
+
+// The adaptive skin. A larger skin keeps more pairs that do not touch in the list (each costs
+// its distance test and the zeroing of its buffers every step) and rebuilds less often. Per
+// particle, a rebuild costs about REBUILD_PER_SKIN_PAIR steps of one such pair (BENCHMARKS.md,
+// "An adaptive skin": set so that the FT4 bed at Y = 2e7 Pa settles near 0.2 of the smallest
+// radius, the fastest of the fixed skins there, 0.5 (the old default) to 0.05; at 2e11 the
+// fastest skins are the smallest, and the rule keeps it at SKIN_MIN). The sum of
+// the two costs is least where they are equal, skin pairs per particle x steps between rebuilds
+// = REBUILD_PER_SKIN_PAIR; both grow in proportion to the skin, so the skin that balances them
+// is the present one times the square root of their ratio (at most SKIN_CHANGE either way at
+// one rebuild). Only the time steps taken and the pairs present enter: the same choice for any
+// thread count, and no result depends on it.
+namespace {
+constexpr double REBUILD_PER_SKIN_PAIR = 100.0;
+constexpr double SKIN_CHANGE = 2.0;
+}  // namespace
+
+void Simulation::adapt_skin() {
+  const long interval = steps_ - steps_at_build_;
+  const std::size_t n = p_.size();
+  if (options_.skin > 0.0 || interval <= 0 || n == 0) return;
+  std::size_t touching = 0;
+  for (const Pair& q : pairs_) {
+    const double s = p_.radius[q.i] + p_.radius[q.j];
+    touching += norm2(p_.x[q.i] - p_.x[q.j]) < s * s;
+  }
+  const double balance =
+      static_cast<double>(pairs_.size() - touching) / static_cast<double>(n) * interval;
+  const double f = balance > 0.0 ? std::sqrt(REBUILD_PER_SKIN_PAIR / balance) : SKIN_CHANGE;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) r_min = std::min(r_min, r);
+  skin_ = std::clamp(skin_ * std::clamp(f, 1.0 / SKIN_CHANGE, SKIN_CHANGE), SKIN_MIN * r_min,
+                     SKIN_MAX * r_min);
 }
 
 void Simulation::rebuild() {
@@ -505,6 +544,7 @@ void Simulation::rebuild() {
     wall_any_[i] = any;
   }
   x_at_build_ = p_.x;
+  steps_at_build_ = steps_;
   ++builds_;
   partition_chunks();
 }
@@ -530,7 +570,10 @@ void Simulation::step() {
       w.control.turned += w.control.spin * dt_;
     }
   update_walls(time_);
-  if (needs_rebuild()) rebuild();
+  if (needs_rebuild()) {
+    adapt_skin();
+    rebuild();
+  }
   (this->*force_fn_)(true);
   control_walls();
 }
@@ -920,6 +963,8 @@ void Simulation::save_state(std::ostream& os) const {
   put_vec(os, integrals);
   put_vec(os, spins);
   put_vec(os, turned);
+  put(os, skin_);
+  put(os, steps_at_build_);
 }
 
 void Simulation::load_state(std::istream& is) {
@@ -948,6 +993,18 @@ void Simulation::load_state(std::istream& is) {
   get_vec(is, integrals, "the load-controlled walls' integral terms");
   get_vec(is, spins, "the load-controlled walls' spins");
   get_vec(is, turned, "the load-controlled walls' rotations");
+  double saved_skin = 0.0;
+  long saved_steps_at_build = 0;
+  get(is, saved_skin);
+  get(is, saved_steps_at_build);
+  const double extent = norm(options_.domain_hi - options_.domain_lo);
+  if (!(saved_skin > 0.0 && saved_skin <= extent))
+    throw InputError("the neighbour skin " + fmt(saved_skin) + " m is not between 0 and the "
+                     "domain's extent (" + fmt(extent) + " m)");
+  if (saved_steps_at_build < 0 || saved_steps_at_build > steps_)
+    throw InputError("the step of the last neighbour build (" +
+                     std::to_string(saved_steps_at_build) + ") is not between 0 and the step " +
+                     std::to_string(steps_));
   // Every array must agree with the particle count and every index point into its table, so
   // that a file that passed its checksum but not ours (a fuzzer's) cannot index out of range.
   const std::size_t n = p_.x.size();
@@ -1027,9 +1084,8 @@ void Simulation::load_state(std::istream& is) {
   const std::vector<Vec3> x_now = p_.x;
   const double t_now = time_;
   if (!(dt_ > 0.0)) throw InputError("checkpoint has no time step");
-  double r_min = std::numeric_limits<double>::infinity();
-  for (double r : p_.radius) r_min = std::min(r_min, r);
-  skin_ = options_.skin > 0.0 ? options_.skin : 0.5 * (std::isfinite(r_min) ? r_min : 1.0);
+  // The list as it was saved, with the skin it was built with.
+  skin_ = saved_skin;
   choose_law();
   choose_threads();
   wall_loads_.assign(walls_.size(), {});
@@ -1046,9 +1102,16 @@ void Simulation::load_state(std::istream& is) {
   rebuild();
   if (!(pairs_ == saved_pairs)) throw InputError("checkpoint does not match this configuration");
   pair_history_ = saved_hist;
+  steps_at_build_ = saved_steps_at_build;
   p_.x = x_now;
   time_ = t_now;
   update_walls(time_);
+  // A fixed skin of this configuration unlike the saved one: the list again, from the positions
+  // now (every touching pair is in it, with its history); no result depends on the skin.
+  if (options_.skin > 0.0 && options_.skin != skin_) {
+    skin_ = options_.skin;
+    rebuild();
+  }
   initialized_ = true;
   // Forces of the saved state were saved (f, t); pair force buffers are recomputed at the next
   // step from the positions, so nothing else is needed.

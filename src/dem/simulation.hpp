@@ -19,7 +19,10 @@ namespace ft4dem::dem {
 struct SimulationOptions {
   Vec3 domain_lo{-1.0, -1.0, -1.0};  ///< m; a particle leaving the box stops the run
   Vec3 domain_hi{1.0, 1.0, 1.0};
-  double skin = 0.0;                 ///< Verlet skin, m; 0 = half the smallest radius
+  /// Verlet skin, m; 0 = adaptive: half the smallest radius at first, then set at each
+  /// rebuild so that the pairs within the skin cost about what the rebuilds do (Simulation::
+  /// adapt_skin). Results do not depend on it, bit for bit: only the speed does.
+  double skin = 0.0;
   double max_overlap_fraction = 0.2;  ///< of the smaller radius; beyond it the run stops
   LawOptions law;          ///< each contact model's options (law_registry.hpp)
   WallConventions wall;    ///< how wall contacts differ from particle pairs (contact_state.hpp)
@@ -83,6 +86,8 @@ class Simulation {
   long step_count() const { return steps_; }
   double skin() const { return skin_; }
   long neighbor_builds() const { return builds_; }
+  /// The skin an adaptive run starts with, and its bounds, as fractions of the smallest radius.
+  static constexpr double SKIN_START = 0.5, SKIN_MIN = 0.02, SKIN_MAX = 1.0;
   /// Pairs in the neighbour list (within cut-off plus skin at the last rebuild).
   std::size_t pair_count() const { return pairs_.size(); }
   /// Bytes held by the engine's per-particle and per-pair arrays (capacities), walls excluded.
@@ -156,6 +161,8 @@ class Simulation {
     return {p_.v[i], p_.w[i], p_.radius[i], p_.mass[i], p_.inertia[i], {}};
   }
   void integrate_first_half();
+  void adapt_skin();
+  double initial_skin() const;
   [[noreturn]] void diagnose_overlap(double worst);
   [[noreturn]] void diagnose_particle(int i, const std::string& what);
   const PairParams& pair_params(int a, int b) const { return pair_params_[a * nmat_ + b]; }
@@ -185,6 +192,7 @@ class Simulation {
   // Neighbour state.
   CellGrid grid_;
   long builds_ = 0;
+  long steps_at_build_ = 0;  // steps_ at the last rebuild
   double max_disp2_ = 0.0;  // largest squared displacement since the last rebuild
   std::vector<Pair> pairs_;
   std::vector<ContactHistory> pair_history_;

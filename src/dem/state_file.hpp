@@ -21,8 +21,9 @@ namespace ft4dem::dem {
 /// state, then each step's own (src/ft4/step.hpp). Version 5: the header ends with the payload's
 /// size in bytes and a CRC-32 over the header and the payload. Version 6: the simulation's state
 /// ends with each wall's load-control offset, speed and integral term (wall.hpp, LoadControl).
-/// Version 7: and its spin and the rotation turned by it.
-inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 7;
+/// Version 7: and its spin and the rotation turned by it. Version 8: then the neighbour skin
+/// the pair list was built with and the step of that build (the skin adapts, simulation.hpp).
+inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 8;
 
 enum class StateKind : std::uint32_t { checkpoint = 1, bed = 2 };
 

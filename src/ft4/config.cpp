@@ -404,7 +404,7 @@ std::string resolved_toml(const Ft4Config& c) {
   if (c.time_step > 0.0) o << "time_step = " << num(c.time_step) << "  # s\n";
   else o << "time_step_fraction = " << num(c.time_step_fraction) << "  # of the Rayleigh time\n";
   o << "gravity = " << vec(c.gravity) << "  # m/s2\n"
-    << "skin = " << num(c.sim.skin) << "  # m, 0 = half the smallest radius\n"
+    << "skin = " << num(c.sim.skin) << "  # m, 0 = adaptive (chosen at each neighbour rebuild)\n"
     << "max_overlap_fraction = " << num(c.sim.max_overlap_fraction) << "\n"
     << "clamp_normal_force = " << boolean(c.sim.law.get<dem::NormalHertz>().clamp) << "\n"
     << "cdt_stop_limit = " << boolean(c.sim.law.get<dem::RollingCdt>().stop_limit) << "\n"
