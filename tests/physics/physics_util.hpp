@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/rng.hpp"
+#include "dem/geometry/mesh_grid.hpp"
 #include "dem/simulation.hpp"
 #include "../common/tmp_dir.hpp"
 
@@ -159,6 +161,65 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+/// A box of side `side` (floor and four walls), a paddle mesh (half-length `half`, 4.4 mm wide,
+/// z 3 to 8 mm) turning at `spin` rad/s about the box's vertical axis, and up to `count` spheres
+/// of radius 0.8-1.0 mm (soft, friction 0.6, CDT rolling friction 0.4, SJKR 2e4 J/m3) on a
+/// jittered lattice of pitch 2.3 mm that avoids the paddle, with random velocities (seeded).
+/// The scene of the determinism tests: friction, rolling friction, cohesion, walls and a mesh.
+struct PaddleBox {
+  Simulation sim;
+  int paddle = -1;
+  int placed = 0;
+};
+
+inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int count,
+                            double half, double spin, std::uint64_t seed) {
+  PaddleBox b{make_sim(dt, {0, 0, -9.81}, opt, 0.05)};
+  Simulation& sim = b.sim;
+  const int ms = sim.add_material(soft());
+  sim.set_interaction(ms, ms, interaction(0.6, 0.4, 0.1, "cdt", 2e4));
+  sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
+  for (int a = 0; a < 2; ++a) {
+    Vec3 n{};
+    n[a] = 1;
+    sim.add_wall(plane_wall("lo" + std::to_string(a), ms, {0, 0, 0}, n));
+    sim.add_wall(plane_wall("hi" + std::to_string(a), ms, {side, side, side}, -n));
+  }
+  Wall paddle;
+  paddle.name = "paddle";
+  paddle.type = WallType::mesh;
+  paddle.material = ms;
+  for (int k = 0; k < 8; ++k)
+    paddle.mesh.vertices.push_back(
+        {(k & 1) ? half : -half, (k & 2) ? 0.0022 : -0.0022, (k & 4) ? 0.008 : 0.003});
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
+    paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
+  }
+  paddle.grid = dem::MeshGrid(paddle.mesh, 2e-3);
+  paddle.motion.origin0 = {side / 2, side / 2, 0};
+  paddle.motion.segments.push_back({0.0, 1.0, {}, spin});
+  b.paddle = sim.add_wall(std::move(paddle));
+  Rng rng(seed);
+  const int per_side = static_cast<int>(side / 2.3e-3);
+  for (int k = 0; k < per_side && b.placed < count; ++k)
+    for (int j = 0; j < per_side && b.placed < count; ++j)
+      for (int i = 0; i < per_side && b.placed < count; ++i) {
+        const Vec3 x{(i + 0.5) * 2.3e-3, (j + 0.5) * 2.3e-3, 1.2e-3 + k * 2.3e-3};
+        // Not inside the paddle (+-half x +-2.2 x 3..8 mm about the centre) or touching it.
+        if (x.z < 0.0093 && x.z > 0.0017 && std::fabs(x.x - side / 2) < half + 0.0012 &&
+            std::fabs(x.y - side / 2) < 0.0033)
+          continue;
+        sim.add_particle(ms, rng.uniform(0.8e-3, 1.0e-3),
+                         x + Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0},
+                         Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.2);
+        ++b.placed;
+      }
+  return b;
 }
 
 }  // namespace ft4dem::physics_test

@@ -20,58 +20,15 @@ struct Snapshot {
 };
 
 Snapshot settle(int threads) {
-  const Material mat = soft();
-  const double r = 1e-3;
   SimulationOptions opt;
   opt.threads = threads;
-  Simulation sim = make_sim(0.1 * dem::rayleigh_time(r, mat), {0, 0, -9.81}, opt, 0.05);
-  const int ms = sim.add_material(mat);
-  sim.set_interaction(ms, ms, interaction(0.6, 0.4, 0.1, "cdt", 2e4));
-  const double side = 0.046;
-  sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
-  for (int a = 0; a < 2; ++a) {
-    Vec3 n{};
-    n[a] = 1;
-    sim.add_wall(plane_wall("lo" + std::to_string(a), ms, {0, 0, 0}, n));
-    sim.add_wall(plane_wall("hi" + std::to_string(a), ms, {side, side, side}, -n));
-  }
-  // A rotating paddle through the lower part of the bed.
-  Wall paddle;
-  paddle.name = "paddle";
-  paddle.type = WallType::mesh;
-  paddle.material = ms;
-  for (int k = 0; k < 8; ++k)
-    paddle.mesh.vertices.push_back({(k & 1) ? 0.015 : -0.015, (k & 2) ? 0.0022 : -0.0022, (k & 4) ? 0.008 : 0.003});
-  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
-    paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
-  }
-  paddle.grid = dem::MeshGrid(paddle.mesh, 2e-3);
-  paddle.motion.origin0 = {side / 2, side / 2, 0};
-  paddle.motion.segments.push_back({0.0, 1.0, {}, 100.0});
-  const int kp = sim.add_wall(std::move(paddle));
-  // 5000 spheres (> the 4096 below which loops run serially) on a jittered lattice, avoiding the
-  // paddle's swept cylinder.
-  Rng rng(11);
-  int placed = 0;
-  for (int k = 0; k < 20 && placed < 5000; ++k)
-    for (int j = 0; j < 20 && placed < 5000; ++j)
-      for (int i = 0; i < 20 && placed < 5000; ++i) {
-        const Vec3 x{(i + 0.5) * 2.3e-3, (j + 0.5) * 2.3e-3, 1.2e-3 + k * 2.3e-3};
-        // Not inside the paddle (box +-15 x +-2.2 x 3..8 mm about the centre) or touching it.
-        if (x.z < 0.0093 && x.z > 0.0017 && std::fabs(x.x - side / 2) < 0.0162 &&
-            std::fabs(x.y - side / 2) < 0.0033)
-          continue;
-        sim.add_particle(ms, rng.uniform(0.8e-3, 1.0e-3),
-                         x + Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0},
-                         Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.2);
-        ++placed;
-      }
-  EXPECT_EQ(placed, 5000);
-  sim.run(150);
-  return {sim.particles().x, sim.particles().v, sim.particles().w, sim.wall_load(kp).force,
-          sim.wall_load(kp).torque};
+  // 5000 spheres (> the 4096 below which loops run serially) in a 46 mm box, the paddle 30 mm.
+  PaddleBox b = paddle_box(opt, 0.1 * dem::rayleigh_time(1e-3, soft()), 0.046, 5000, 0.015,
+                           100.0, 11);
+  EXPECT_EQ(b.placed, 5000);
+  b.sim.run(150);
+  return {b.sim.particles().x, b.sim.particles().v, b.sim.particles().w,
+          b.sim.wall_load(b.paddle).force, b.sim.wall_load(b.paddle).torque};
 }
 
 bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {

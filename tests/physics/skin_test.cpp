@@ -10,8 +10,6 @@
 #include <cstring>
 #include <sstream>
 
-#include "core/rng.hpp"
-#include "dem/geometry/mesh_grid.hpp"
 #include "physics_util.hpp"
 
 namespace ft4dem::physics_test {
@@ -24,55 +22,14 @@ struct Box {
   int paddle = -1;
 };
 
+/// 1,200 spheres in a 30 mm box, a 20 mm paddle at 200 rad/s (physics_util.hpp).
 Box make_box(double skin) {
-  const Material mat = soft();
   SimulationOptions opt;
   opt.threads = 1;
   opt.skin = skin;
-  Box b{make_sim(0.1 * dem::rayleigh_time(R_MIN, mat), {0, 0, -9.81}, opt, 0.05)};
-  Simulation& sim = b.sim;
-  const int ms = sim.add_material(mat);
-  sim.set_interaction(ms, ms, interaction(0.6, 0.4, 0.1, "cdt", 2e4));
-  const double side = 0.03;
-  sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
-  for (int a = 0; a < 2; ++a) {
-    Vec3 n{};
-    n[a] = 1;
-    sim.add_wall(plane_wall("lo" + std::to_string(a), ms, {0, 0, 0}, n));
-    sim.add_wall(plane_wall("hi" + std::to_string(a), ms, {side, side, side}, -n));
-  }
-  Wall paddle;
-  paddle.name = "paddle";
-  paddle.type = WallType::mesh;
-  paddle.material = ms;
-  for (int k = 0; k < 8; ++k)
-    paddle.mesh.vertices.push_back(
-        {(k & 1) ? 0.01 : -0.01, (k & 2) ? 0.0022 : -0.0022, (k & 4) ? 0.008 : 0.003});
-  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
-    paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
-  }
-  paddle.grid = dem::MeshGrid(paddle.mesh, 2e-3);
-  paddle.motion.origin0 = {side / 2, side / 2, 0};
-  paddle.motion.segments.push_back({0.0, 1.0, {}, 200.0});
-  b.paddle = sim.add_wall(std::move(paddle));
-  Rng rng(5);
-  int placed = 0;
-  for (int k = 0; k < 12 && placed < 1200; ++k)
-    for (int j = 0; j < 12 && placed < 1200; ++j)
-      for (int i = 0; i < 12 && placed < 1200; ++i) {
-        const Vec3 x{(i + 0.5) * 2.3e-3, (j + 0.5) * 2.3e-3, 1.2e-3 + k * 2.3e-3};
-        if (x.z < 0.0093 && x.z > 0.0017 && std::fabs(x.x - side / 2) < 0.0112 &&
-            std::fabs(x.y - side / 2) < 0.0033)
-          continue;
-        sim.add_particle(ms, rng.uniform(R_MIN, 1.0e-3),
-                         x + Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0},
-                         Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.2);
-        ++placed;
-      }
-  return b;
+  PaddleBox b =
+      paddle_box(opt, 0.1 * dem::rayleigh_time(R_MIN, soft()), 0.03, 1200, 0.01, 200.0, 5);
+  return {std::move(b.sim), b.paddle};
 }
 
 bool same(const Simulation& a, const Simulation& b, int paddle) {
