@@ -997,10 +997,6 @@ void Simulation::load_state(std::istream& is) {
   long saved_steps_at_build = 0;
   get(is, saved_skin);
   get(is, saved_steps_at_build);
-  const double extent = norm(options_.domain_hi - options_.domain_lo);
-  if (!(saved_skin > 0.0 && saved_skin <= extent))
-    throw InputError("the neighbour skin " + fmt(saved_skin) + " m is not between 0 and the "
-                     "domain's extent (" + fmt(extent) + " m)");
   if (saved_steps_at_build < 0 || saved_steps_at_build > steps_)
     throw InputError("the step of the last neighbour build (" +
                      std::to_string(saved_steps_at_build) + ") is not between 0 and the step " +
@@ -1084,7 +1080,16 @@ void Simulation::load_state(std::istream& is) {
   const std::vector<Vec3> x_now = p_.x;
   const double t_now = time_;
   if (!(dt_ > 0.0)) throw InputError("checkpoint has no time step");
-  // The list as it was saved, with the skin it was built with.
+  // The list as it was saved, with the skin it was built with: a positive one, at most two
+  // diameters of the largest sphere or the configuration's own (a larger one would put the
+  // whole bed in a few cells of the grid).
+  double r_max = 0.0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  const double skin_limit = std::max(options_.skin, 4.0 * r_max);
+  if (!(saved_skin > 0.0 && saved_skin <= skin_limit))
+    throw InputError("the neighbour skin " + fmt(saved_skin) + " m is not between 0 and " +
+                     fmt(skin_limit) + " m (two diameters of the largest sphere, or the "
+                     "configuration's skin)");
   skin_ = saved_skin;
   choose_law();
   choose_threads();

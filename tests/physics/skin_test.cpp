@@ -87,6 +87,23 @@ TEST(PhysicsSkin, AStateResumesWithItsSkinOrAnother) {
       EXPECT_EQ(resumed.sim.skin(), whole.sim.skin());  // the same adaptation, step for step
     }
   }
+  // The state ends with the skin and the step of the last build: a skin of 1 m (the whole box in
+  // a few cells) or a build after the saved step is a bad file, refused with what is allowed.
+  auto refused = [&](std::size_t from_end, double skin, long step) {
+    std::string bad = bytes;
+    if (from_end == 16) std::memcpy(bad.data() + bad.size() - 16, &skin, sizeof skin);
+    else std::memcpy(bad.data() + bad.size() - 8, &step, sizeof step);
+    Box b = make_box(0.0);
+    std::stringstream in(bad);
+    return error_of<InputError>([&] { b.sim.load_state(in); });
+  };
+  std::string m = refused(16, 1.0, 0);
+  EXPECT_NE(m.find("the neighbour skin 1 m is not between 0 and"), std::string::npos) << m;
+  m = refused(8, 0.0, STEPS);
+  EXPECT_NE(m.find("the step of the last neighbour build (" + std::to_string(STEPS) +
+                   ") is not between 0 and the step " + std::to_string(STEPS / 2)),
+            std::string::npos)
+      << m;
 }
 
 }  // namespace ft4dem::physics_test
