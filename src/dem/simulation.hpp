@@ -28,7 +28,8 @@ struct SimulationOptions {
   WallConventions wall;    ///< how wall contacts differ from particle pairs (contact_state.hpp)
   bool rolling_reaction_on_walls = false;  ///< add rolling torques' reaction to wall torque
   /// OpenMP threads; 0 = automatic: one per PARTICLES_PER_THREAD particles, at most the cores
-  /// OpenMP offers (a 1,700-sphere FT4 bed runs faster on one thread than on two).
+  /// OpenMP offers (BENCHMARKS.md, "Two threads that help": 1.63x on the 1,700-sphere FT4 bed,
+  /// 0.96x on a 500-sphere box bed).
   int threads = 0;
 };
 
