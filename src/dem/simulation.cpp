@@ -422,6 +422,18 @@ void Simulation::adapt_skin() {
                      SKIN_MAX * r_min);
 }
 
+void Simulation::find_uniform() {
+  const std::size_t n = p_.size();
+  uniform_ = {};
+  if (n == 0) return;
+  for (std::size_t i = 1; i < n; ++i)
+    if (p_.material[i] != p_.material[0] || p_.radius[i] != p_.radius[0] ||
+        p_.mass[i] != p_.mass[0] || p_.inertia[i] != p_.inertia[0])
+      return;
+  const ContactBody b = body(0);
+  uniform_ = {true, p_.material[0], p_.radius[0], effective_with<Partner::particle>(b, b)};
+}
+
 void Simulation::rebuild() {
   const std::size_t n = p_.size();
   double r_max = 0.0;
@@ -440,6 +452,7 @@ void Simulation::rebuild() {
   }
   pairs_ = std::move(pairs);
   pair_history_ = std::move(hist);
+  find_uniform();
   const std::size_t np = pairs_.size();
   pair_force_.assign(np, {});
   pair_torque_i_.assign(np, {});
@@ -620,14 +633,17 @@ void Simulation::compute_forces(bool kick) {
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
 
   // 1. Particle pairs: each pair once, results stored per pair; by chunks of their particle i.
-#pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
-  {
-    const auto [c0, c1] = my_chunks(thread_pair_chunk_, nchunk);
+  //    A bed of one kind of sphere (uniform_) takes its radius and PairEffective once: the same
+  //    bits as per pair, four divisions and the partners' radius, mass and inertia fewer.
+  auto pair_loop = [&]<bool Uniform>(int c0, int c1, double& worst_here) {
     const int k_end = pair_begin_[std::min(n, std::size_t(c1) * FORCE_CHUNK)];
+    const PairParams* uniform_params =
+        Uniform ? &pair_params(uniform_.material, uniform_.material) : nullptr;
     for (int k = pair_begin_[std::size_t(c0) * FORCE_CHUNK]; k < k_end; ++k) {
       const int i = pairs_[k].i, j = pairs_[k].j;
       const Vec3 d = p_.x[i] - p_.x[j];
-      const double ri = p_.radius[i], rj = p_.radius[j];
+      const double ri = Uniform ? uniform_.radius : p_.radius[i];
+      const double rj = Uniform ? uniform_.radius : p_.radius[j];
       const double dist2 = norm2(d);
       if (dist2 >= (ri + rj) * (ri + rj)) {
         pair_history_[k] = {};
@@ -640,17 +656,32 @@ void Simulation::compute_forces(bool kick) {
       const double dist = std::sqrt(dist2);
       const double overlap = ri + rj - dist;
       if (overlap > near_limit * std::min(ri, rj))
-        worst = std::max(worst, overlap / std::min(ri, rj));
-      const ContactPoint cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i],
-                                                                   body(i), body(j), wc, dt);
+        worst_here = std::max(worst_here, overlap / std::min(ri, rj));
+      ContactPoint cp;
+      if constexpr (Uniform) {  // mass and inertia are in uniform_.eff: not read here
+        const ContactBody bi{p_.v[i], p_.w[i], ri, 0.0, 0.0, {}};
+        const ContactBody bj{p_.v[j], p_.w[j], rj, 0.0, 0.0, {}};
+        cp = make_contact_from<Partner::particle>(uniform_.eff, d / dist, overlap, p_.x[i], bi,
+                                                  bj, wc, dt);
+      } else {
+        cp = make_contact_with<Partner::particle>(d / dist, overlap, p_.x[i], body(i), body(j),
+                                                  wc, dt);
+      }
       const ContactOutput out =
-          law.apply(pair_params(p_.material[i], p_.material[j]), cp.state, pair_history_[k]);
+          law.apply(Uniform ? *uniform_params : pair_params(p_.material[i], p_.material[j]),
+                    cp.state, pair_history_[k]);
       pair_force_[k] = out.force;
       pair_torque_i_[k] = cross(cp.arm_i, out.force) + out.torque;
       pair_torque_j_[k] = cross(cp.arm_j, -out.force) - out.torque;
       pair_fn_[k] = out.f_normal;
       pair_ft2_[k] = out.f_tangential2;  // its root is taken in contacts()
     }
+  };
+#pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  {
+    const auto [c0, c1] = my_chunks(thread_pair_chunk_, nchunk);
+    if (uniform_.on) pair_loop.template operator()<true>(c0, c1, worst);
+    else pair_loop.template operator()<false>(c0, c1, worst);
   }
 
   // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.

@@ -86,6 +86,8 @@ class Simulation {
   double time() const { return time_; }
   long step_count() const { return steps_; }
   double skin() const { return skin_; }
+  /// Every particle of one material, radius, mass and inertia (the pair loop's uniform path).
+  bool uniform_bed() const { return uniform_.on; }
   long neighbor_builds() const { return builds_; }
   /// The skin an adaptive run starts with, and its bounds, as fractions of the smallest radius.
   static constexpr double SKIN_START = 0.5, SKIN_MIN = 0.02, SKIN_MAX = 1.0;
@@ -202,6 +204,16 @@ class Simulation {
   std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
   std::vector<int> jref_begin_, jref_;     // pairs with second index j
   std::vector<Vec3> x_at_build_;
+  /// Whether every particle has the same material, radius, mass and inertia, bit for bit (set
+  /// at rebuilds: particles change only through initialize(), which rebuilds). The pair loop
+  /// then takes their PairEffective, computed once by the same formulas, and reads no radius.
+  struct Uniform {
+    bool on = false;
+    int material = 0;
+    double radius = 0.0;
+    PairEffective eff{};
+  } uniform_;
+  void find_uniform();
   std::vector<Vec3> wall_origin_at_build_;
   std::vector<double> wall_angle_at_build_;
   std::vector<std::vector<int>> mesh_cand_begin_, mesh_cand_;  // per wall: CSR over particles

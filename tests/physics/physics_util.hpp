@@ -5,6 +5,7 @@
 /// start and end.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -168,18 +169,34 @@ std::string error_of(const std::function<void()>& f) {
 /// of radius 0.8-1.0 mm (soft, friction 0.6, CDT rolling friction 0.4, SJKR 2e4 J/m3) on a
 /// jittered lattice of pitch 2.3 mm that avoids the paddle, with random velocities (seeded).
 /// The scene of the determinism tests: friction, rolling friction, cohesion, walls and a mesh.
+/// `spheres` may narrow the radii (one radius: r_lo = r_hi) and give sphere 0 a twin of the
+/// material (the same properties and interactions under another index).
 struct PaddleBox {
   Simulation sim;
   int paddle = -1;
   int placed = 0;
 };
+struct PaddleBoxSpheres {
+  double r_lo = 0.8e-3, r_hi = 1.0e-3;  ///< m
+  bool twin_material_for_first = false;
+};
 
 inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int count,
-                            double half, double spin, std::uint64_t seed) {
+                            double half, double spin, std::uint64_t seed,
+                            PaddleBoxSpheres spheres = {}) {
   PaddleBox b{make_sim(dt, {0, 0, -9.81}, opt, 0.05)};
   Simulation& sim = b.sim;
   const int ms = sim.add_material(soft());
-  sim.set_interaction(ms, ms, interaction(0.6, 0.4, 0.1, "cdt", 2e4));
+  const Interaction in = interaction(0.6, 0.4, 0.1, "cdt", 2e4);
+  sim.set_interaction(ms, ms, in);
+  int twin = ms;
+  if (spheres.twin_material_for_first) {
+    Material m = soft();
+    m.name = "soft_twin";
+    twin = sim.add_material(m);
+    sim.set_interaction(ms, twin, in);
+    sim.set_interaction(twin, twin, in);
+  }
   sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
   for (int a = 0; a < 2; ++a) {
     Vec3 n{};
@@ -214,12 +231,25 @@ inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int c
         if (x.z < 0.0093 && x.z > 0.0017 && std::fabs(x.x - side / 2) < half + 0.0012 &&
             std::fabs(x.y - side / 2) < 0.0033)
           continue;
-        sim.add_particle(ms, rng.uniform(0.8e-3, 1.0e-3),
+        sim.add_particle(b.placed == 0 ? twin : ms, rng.uniform(spheres.r_lo, spheres.r_hi),
                          x + Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0},
                          Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.2);
         ++b.placed;
       }
   return b;
+}
+
+/// Whether two simulations hold the same positions, velocities and spins, bit for bit, and
+/// the same load on wall `wall`.
+inline bool same_state(const Simulation& a, const Simulation& b, int wall) {
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  auto eq = [](const std::vector<Vec3>& u, const std::vector<Vec3>& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(Vec3)) == 0;
+  };
+  return eq(p.x, q.x) && eq(p.v, q.v) && eq(p.w, q.w) &&
+         a.wall_load(wall).force == b.wall_load(wall).force &&
+         a.wall_load(wall).torque == b.wall_load(wall).torque;
 }
 
 }  // namespace ft4dem::physics_test

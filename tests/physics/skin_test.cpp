@@ -32,17 +32,6 @@ Box make_box(double skin) {
   return {std::move(b.sim), b.paddle};
 }
 
-bool same(const Simulation& a, const Simulation& b, int paddle) {
-  const auto& p = a.particles();
-  const auto& q = b.particles();
-  auto eq = [](const std::vector<Vec3>& u, const std::vector<Vec3>& v) {
-    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(Vec3)) == 0;
-  };
-  return eq(p.x, q.x) && eq(p.v, q.v) && eq(p.w, q.w) &&
-         a.wall_load(paddle).force == b.wall_load(paddle).force &&
-         a.wall_load(paddle).torque == b.wall_load(paddle).torque;
-}
-
 constexpr int STEPS = 2000;
 
 }  // namespace
@@ -63,7 +52,7 @@ TEST(PhysicsSkin, FixedAndAdaptiveSkinsGiveTheSameBits) {
     fixed.sim.run(STEPS);
     EXPECT_EQ(fixed.sim.skin(), fraction * R_MIN);
     EXPECT_NE(fixed.sim.neighbor_builds(), adaptive.sim.neighbor_builds());
-    EXPECT_TRUE(same(fixed.sim, adaptive.sim, adaptive.paddle));
+    EXPECT_TRUE(same_state(fixed.sim, adaptive.sim, adaptive.paddle));
   }
 }
 
@@ -82,7 +71,7 @@ TEST(PhysicsSkin, AStateResumesWithItsSkinOrAnother) {
     resumed.sim.load_state(in);
     EXPECT_EQ(resumed.sim.skin(), fraction > 0 ? fraction * R_MIN : first.sim.skin());
     resumed.sim.run(STEPS - STEPS / 2);
-    EXPECT_TRUE(same(resumed.sim, whole.sim, whole.paddle));
+    EXPECT_TRUE(same_state(resumed.sim, whole.sim, whole.paddle));
     if (fraction == 0.0) {
       EXPECT_EQ(resumed.sim.skin(), whole.sim.skin());  // the same adaptation, step for step
     }

@@ -76,28 +76,40 @@ struct ContactPoint {
 /// What the partner of a contact is, when the caller knows it (the force loops do).
 enum class Partner { particle, wall };
 
-/// Builds the contact of particle i (centre x_i) with partner j, whose kind is known at
-/// compile time: a particle (finite radius, mass, inertia) or a wall (j.is_wall()).
+/// The effective radius, mass and inertias of a contact (ContactState's fields of that name).
+struct PairEffective {
+  double r_eff, m_eff, i_eff, roll_inertia;
+};
+
+/// PairEffective of particle i with partner j, whose kind is known at compile time.
 template <Partner P>
-FT4DEM_KERNEL ContactPoint make_contact_with(const Vec3& normal, double overlap, const Vec3& x_i,
-                                             const ContactBody& i, const ContactBody& j,
-                                             const WallConventions& wc, double dt) {
+FT4DEM_KERNEL PairEffective effective_with(const ContactBody& i, const ContactBody& j) {
+  if constexpr (P == Partner::wall)
+    return {harmonic(i.radius, j.radius), harmonic(i.mass, j.mass), harmonic(i.inertia, j.inertia),
+            i.mass * i.radius * i.radius};  // harmonic(m R^2, INFINITE)
+  else
+    return {harmonic_finite(i.radius, j.radius), harmonic_finite(i.mass, j.mass),
+            harmonic_finite(i.inertia, j.inertia),
+            harmonic_finite(i.mass * i.radius * i.radius, j.mass * j.radius * j.radius)};
+}
+
+/// Builds the contact of particle i (centre x_i) with partner j, whose kind is known at
+/// compile time, from their PairEffective `e` (effective_with<P>(i, j); a force loop whose
+/// pairs all share one e computes it once, the same bits).
+template <Partner P>
+FT4DEM_KERNEL ContactPoint make_contact_from(const PairEffective& e, const Vec3& normal,
+                                             double overlap, const Vec3& x_i, const ContactBody& i,
+                                             const ContactBody& j, const WallConventions& wc,
+                                             double dt) {
   constexpr bool wall = P == Partner::wall;
   ContactPoint out;
   kernels::ContactState& c = out.state;
   c.normal = normal;
   c.overlap = overlap;
-  if constexpr (wall) {
-    c.r_eff = harmonic(i.radius, j.radius);
-    c.m_eff = harmonic(i.mass, j.mass);
-    c.i_eff = harmonic(i.inertia, j.inertia);
-    c.roll_inertia = i.mass * i.radius * i.radius;  // harmonic(m R^2, INFINITE)
-  } else {
-    c.r_eff = harmonic_finite(i.radius, j.radius);
-    c.m_eff = harmonic_finite(i.mass, j.mass);
-    c.i_eff = harmonic_finite(i.inertia, j.inertia);
-    c.roll_inertia = harmonic_finite(i.mass * i.radius * i.radius, j.mass * j.radius * j.radius);
-  }
+  c.r_eff = e.r_eff;
+  c.m_eff = e.m_eff;
+  c.i_eff = e.i_eff;
+  c.roll_inertia = e.roll_inertia;
   c.cohesion_radius = wall ? wc.cohesion_radius_factor * i.radius : 2.0 * c.r_eff;
   if (wall && wc.lever_arm == WallLeverArm::surface_point) out.arm_i = j.point - x_i;
   else out.arm_i = normal * -(i.radius - 0.5 * overlap);
@@ -108,6 +120,15 @@ FT4DEM_KERNEL ContactPoint make_contact_with(const Vec3& normal, double overlap,
     c.w_rel *= (i.radius - 0.5 * overlap) / (i.radius - overlap);
   c.dt = dt;
   return out;
+}
+
+/// Builds the contact of particle i (centre x_i) with partner j, whose kind is known at
+/// compile time: a particle (finite radius, mass, inertia) or a wall (j.is_wall()).
+template <Partner P>
+FT4DEM_KERNEL ContactPoint make_contact_with(const Vec3& normal, double overlap, const Vec3& x_i,
+                                             const ContactBody& i, const ContactBody& j,
+                                             const WallConventions& wc, double dt) {
+  return make_contact_from<P>(effective_with<P>(i, j), normal, overlap, x_i, i, j, wc, dt);
 }
 
 /// Builds the contact of particle i (centre x_i) with partner j (a wall when j.is_wall()).
