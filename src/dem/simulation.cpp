@@ -431,7 +431,8 @@ void Simulation::find_uniform() {
         p_.mass[i] != p_.mass[0] || p_.inertia[i] != p_.inertia[0])
       return;
   const ContactBody b = body(0);
-  uniform_ = {true, p_.material[0], p_.radius[0], effective_with<Partner::particle>(b, b)};
+  uniform_ = {true, p_.material[0], p_.radius[0], p_.mass[0], p_.inertia[0],
+              effective_with<Partner::particle>(b, b)};
 }
 
 void Simulation::rebuild() {
@@ -603,13 +604,17 @@ void Simulation::integrate_first_half() {
   const int nchunk = chunk_count(n);
   const double h = 0.5 * dt_;
   double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
+  // A bed of one kind of sphere: h / m and h / I once (the same bits as per particle).
+  const bool one_kind = uniform_.on;
+  const double h_m = one_kind ? h / uniform_.mass : 0.0;
+  const double h_i = one_kind ? h / uniform_.inertia : 0.0;
 #pragma omp parallel reduction(max : max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
     const auto [c0, c1] = my_chunks(thread_chunk_, nchunk);
     const std::size_t end = std::min(n, std::size_t(c1) * FORCE_CHUNK);
     for (std::size_t i = std::size_t(c0) * FORCE_CHUNK; i < end; ++i) {
-      p_.v[i] += p_.f[i] * (h / p_.mass[i]);
-      p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+      p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
+      p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
       p_.x[i] += p_.v[i] * dt_;
       max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
     }
@@ -690,13 +695,17 @@ void Simulation::compute_forces(bool kick) {
   const std::size_t nw = walls_.size();
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
   const double h = 0.5 * dt;
+  const bool one_kind = uniform_.on;
+  const double h_m = one_kind ? h / uniform_.mass : 0.0;
+  const double h_i = one_kind ? h / uniform_.inertia : 0.0;
+  const Vec3 weight = gravity_ * uniform_.mass;
   long bad = -1;
 #pragma omp parallel reduction(max : worst, bad) if (nchunk >= PARALLEL_MIN_CHUNKS)
   for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
     WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
     const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
     for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
-      Vec3 f = gravity_ * p_.mass[i];
+      Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
       Vec3 t{};
       for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
         f += pair_force_[k];
@@ -713,8 +722,8 @@ void Simulation::compute_forces(bool kick) {
       if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
         wall_contacts(law, static_cast<int>(i), loads, near_limit, worst);
       if (!kick) continue;
-      p_.v[i] += p_.f[i] * (h / p_.mass[i]);
-      p_.w[i] += p_.t[i] * (h / p_.inertia[i]);
+      p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
+      p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
       // One test of the sum: a NaN or an infinity in any component makes it non-finite (a
       // finite state overflows it only beyond ~1e307 m or m/s).
       const Vec3 sum = p_.x[i] + p_.v[i] + p_.w[i];

@@ -210,7 +210,7 @@ class Simulation {
   struct Uniform {
     bool on = false;
     int material = 0;
-    double radius = 0.0;
+    double radius = 0.0, mass = 0.0, inertia = 0.0;  // m, kg, kg m2
     PairEffective eff{};
   } uniform_;
   void find_uniform();
