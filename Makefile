@@ -6,7 +6,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: setup build test test-sanitize fuzz fuzz-seeds demo bench validate clean
+.PHONY: setup build test test-sanitize fuzz fuzz-seeds demo bench validate cohesion clean
 
 setup:
 	./scripts/setup
@@ -49,6 +49,13 @@ validate: setup
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS) --target ft4dem
 	./scripts/validate --build $(BUILD) --jobs 2 --floor
+
+# The shear cell's cohesion on 10 small beds per cohesion energy density (0, 1e5, 3e5 J/m3),
+# 30 runs of ~15 s, 2 at a time (docs/ft4.md, "Shear cell"). Builds only the ft4dem binary.
+cohesion: setup
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target ft4dem
+	./scripts/shear_cohesion --build $(BUILD) --jobs 2
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan build-fuzz
