@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "dem/geometry/mesh_contact.hpp"
 #include "dem/geometry/primitives.hpp"
+#include "dem/pair_loop.hpp"
 #include "dem/state_file.hpp"
 
 namespace ft4dem::dem {
@@ -72,6 +73,11 @@ double load_at_start() {
   return load;
 }
 }  // namespace
+
+bool has_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
 
 void Simulation::choose_threads() {
   // As configured, or by automatic_threads(). Results do not depend on the choice.
@@ -640,68 +646,37 @@ void Simulation::compute_forces(bool kick) {
   // 1. Particle pairs: each pair once, results stored per pair; by chunks of their particle i.
   //    A bed of one kind of sphere (uniform_) takes its radius and PairEffective once: the same
   //    bits as per pair, four divisions and the partners' radius, mass and inertia fewer.
-  auto pair_loop = [&]<bool Uniform>(int c0, int c1, double& worst_here) {
-    // The arrays as local pointers that alias nothing else the loop touches (__restrict), the
-    // bed's radius and PairEffective as local values: a double stored per pair may then not be
-    // one of them, so they are not reloaded after each store (1% fewer instructions, +1.3%;
-    // BENCHMARKS.md, "Three levers of the evening").
-    const Vec3* __restrict x = p_.x.data();
-    const Vec3* __restrict v = p_.v.data();
-    const Vec3* __restrict w = p_.w.data();
-    const Pair* __restrict pairs = pairs_.data();
-    ContactHistory* __restrict history = pair_history_.data();
-    Vec3* __restrict force = pair_force_.data();
-    Vec3* __restrict torque_i = pair_torque_i_.data();
-    Vec3* __restrict torque_j = pair_torque_j_.data();
-    double* __restrict fn = pair_fn_.data();
-    double* __restrict ft2 = pair_ft2_.data();
-    const double r_one = uniform_.radius;
-    const PairEffective eff = uniform_.eff;
-    const int k_end = pair_begin_[std::min(n, std::size_t(c1) * FORCE_CHUNK)];
-    const PairParams* uniform_params =
-        Uniform ? &pair_params(uniform_.material, uniform_.material) : nullptr;
-    for (int k = pair_begin_[std::size_t(c0) * FORCE_CHUNK]; k < k_end; ++k) {
-      const int i = pairs[k].i, j = pairs[k].j;
-      const Vec3 d = x[i] - x[j];
-      const double ri = Uniform ? r_one : p_.radius[i];
-      const double rj = Uniform ? r_one : p_.radius[j];
-      const double dist2 = norm2(d);
-      if (dist2 >= (ri + rj) * (ri + rj)) {
-        history[k] = {};
-        force[k] = {};
-        torque_i[k] = {};
-        torque_j[k] = {};
-        fn[k] = ft2[k] = 0.0;
-        continue;
-      }
-      const double dist = std::sqrt(dist2);
-      const double overlap = ri + rj - dist;
-      if (overlap > near_limit * std::min(ri, rj))
-        worst_here = std::max(worst_here, overlap / std::min(ri, rj));
-      ContactPoint cp;
-      if constexpr (Uniform) {  // mass and inertia are in eff: not read here
-        const ContactBody bi{v[i], w[i], ri, 0.0, 0.0, {}};
-        const ContactBody bj{v[j], w[j], rj, 0.0, 0.0, {}};
-        cp = make_contact_from<Partner::particle>(eff, d / dist, overlap, x[i], bi, bj, wc, dt);
-      } else {
-        cp = make_contact_with<Partner::particle>(d / dist, overlap, x[i], body(i), body(j),
-                                                  wc, dt);
-      }
-      const ContactOutput out =
-          law.apply(Uniform ? *uniform_params : pair_params(p_.material[i], p_.material[j]),
-                    cp.state, history[k]);
-      force[k] = out.force;
-      torque_i[k] = cross(cp.arm_i, out.force) + out.torque;
-      torque_j[k] = cross(cp.arm_j, -out.force) - out.torque;
-      fn[k] = out.f_normal;
-      ft2[k] = out.f_tangential2;  // its root is taken in contacts()
+  //    The touching pairs are taken two or four at a time where the law allows (pair_loop.hpp).
+  PairLoop loop{p_.x.data(),        p_.v.data(),          p_.w.data(),
+                p_.radius.data(),   p_.mass.data(),       p_.inertia.data(),
+                p_.material.data(), pairs_.data(),        pair_history_.data(),
+                pair_force_.data(), pair_torque_i_.data(), pair_torque_j_.data(),
+                pair_fn_.data(),    pair_ft2_.data(),     pair_params_.data(),
+                nmat_,              uniform_.material,    uniform_.radius,
+                uniform_.eff,       wc,                   dt,
+                near_limit};
+  int width = 1;
+  if constexpr (lanes::has_lanes<Law>) {
+    width = options_.pair_lanes == 0 ? 4 : options_.pair_lanes;
+    if (width == 4 && !has_avx2()) width = 2;
+    if (width != 1 && width != 2 && width != 4)
+      throw InputError("simulation: pair_lanes must be 0, 1, 2 or 4, not " +
+                       std::to_string(options_.pair_lanes));
+  }
+  auto pair_loop = [&]<bool Uniform>(int k0, int k1, double& worst_here) {
+    if constexpr (lanes::has_lanes<Law>) {
+      if (width == 4) return pair_range_avx2<Law, Uniform>(law, loop, k0, k1, worst_here);
+      if (width == 2) return pair_range<2, Law, Uniform>(law, loop, k0, k1, worst_here);
     }
+    pair_range<1, Law, Uniform>(law, loop, k0, k1, worst_here);
   };
 #pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
     const auto [c0, c1] = my_chunks(thread_pair_chunk_, nchunk);
-    if (uniform_.on) pair_loop.template operator()<true>(c0, c1, worst);
-    else pair_loop.template operator()<false>(c0, c1, worst);
+    const int k0 = pair_begin_[std::size_t(c0) * FORCE_CHUNK];
+    const int k1 = pair_begin_[std::min(n, std::size_t(c1) * FORCE_CHUNK)];
+    if (uniform_.on) pair_loop.template operator()<true>(k0, k1, worst);
+    else pair_loop.template operator()<false>(k0, k1, worst);
   }
 
   // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.

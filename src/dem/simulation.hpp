@@ -31,6 +31,10 @@ struct SimulationOptions {
   /// OpenMP offers (BENCHMARKS.md, "Two threads that help": 1.63x on the 1,700-sphere FT4 bed,
   /// 0.96x on a 500-sphere box bed).
   int threads = 0;
+  /// How many touching pairs the pair loop computes at once where the law has a lane form
+  /// (pair_loop.hpp): 0 = the most this processor allows (4 with AVX2, else 2), or 1, 2 or 4
+  /// (4 without AVX2 is 2). The same bits for every choice (tests/physics/lanes_test.cpp).
+  int pair_lanes = 0;
 };
 
 /// One contact, for output.

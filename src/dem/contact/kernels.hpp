@@ -2,6 +2,9 @@
 /// Contact kernels: pure functions of their inputs (no hidden state, no allocation), shared by
 /// every partner type (particle, wall, mesh triangle) and written so a CUDA port can reuse them.
 /// Units SI. Sign convention: `normal` points from partner j to particle i; forces are on i.
+/// pair_lanes.hpp holds a lane form of hertz_normal, mindlin_tangential, rolling_cdt and
+/// cohesion_sjkr, operation for operation: a change here must be made there too
+/// (tests/physics/lanes_test.cpp fails until both give the same bits).
 #include <algorithm>
 #include <cmath>
 
