@@ -20,7 +20,7 @@
 namespace ft4dem::dem {
 
 namespace {
-constexpr int CHUNK = 512;  // particles per chunk of the mesh candidate search at rebuilds
+constexpr int CHUNK = 128;  // particles per chunk of the mesh candidate search at rebuilds
 // Particles per chunk of the step's loops. Each chunk's wall-load partial sum is reduced in
 // chunk order, so sums do not depend on threads. The half kick, the pair loop (a chunk's pairs
 // are those of its particles: pairs are sorted by i) and the per-particle loop give each thread
@@ -670,18 +670,12 @@ void Simulation::compute_forces(bool kick) {
     }
     pair_range<1, Law, Uniform>(law, loop, k0, k1, worst_here);
   };
-#pragma omp parallel reduction(max : worst) if (nchunk >= PARALLEL_MIN_CHUNKS)
-  {
-    const auto [c0, c1] = my_chunks(thread_pair_chunk_, nchunk);
-    const int k0 = pair_begin_[std::size_t(c0) * FORCE_CHUNK];
-    const int k1 = pair_begin_[std::min(n, std::size_t(c1) * FORCE_CHUNK)];
-    if (uniform_.on) pair_loop.template operator()<true>(k0, k1, worst);
-    else pair_loop.template operator()<false>(k0, k1, worst);
-  }
 
   // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.
   //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
   //    sums do not depend on the thread count or on which thread took which chunk.
+  //    Both loops run in one parallel region, a barrier between them (one fork and join fewer
+  //    per step: BENCHMARKS.md, "The pair loop in lanes").
   const std::size_t nw = walls_.size();
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
   const double h = 0.5 * dt;
@@ -691,34 +685,43 @@ void Simulation::compute_forces(bool kick) {
   const Vec3 weight = gravity_ * uniform_.mass;
   long bad = -1;
 #pragma omp parallel reduction(max : worst, bad) if (nchunk >= PARALLEL_MIN_CHUNKS)
-  for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
-    WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
-    const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
-    for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
-      Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
-      Vec3 t{};
-      for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
-        f += pair_force_[k];
-        t += pair_torque_i_[k];
+  {
+    const auto [p0, p1] = my_chunks(thread_pair_chunk_, nchunk);
+    const int k0 = pair_begin_[std::size_t(p0) * FORCE_CHUNK];
+    const int k1 = pair_begin_[std::min(n, std::size_t(p1) * FORCE_CHUNK)];
+    if (uniform_.on) pair_loop.template operator()<true>(k0, k1, worst);
+    else pair_loop.template operator()<false>(k0, k1, worst);
+    // Every pair's results are stored before any particle gathers them.
+#pragma omp barrier
+    for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
+      WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
+      const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
+      for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
+        Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
+        Vec3 t{};
+        for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
+          f += pair_force_[k];
+          t += pair_torque_i_[k];
+        }
+        for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {
+          const int k = jref_[r];
+          f -= pair_force_[k];
+          t += pair_torque_j_[k];
+        }
+        p_.f[i] = f;
+        p_.t[i] = t;
+        // Most particles of a bed are near no wall and hold no wall contact: no call for them.
+        if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
+          wall_contacts(law, static_cast<int>(i), loads, near_limit, worst);
+        if (!kick) continue;
+        p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
+        p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
+        // One test of the sum: a NaN or an infinity in any component makes it non-finite (a
+        // finite state overflows it only beyond ~1e307 m or m/s).
+        const Vec3 sum = p_.x[i] + p_.v[i] + p_.w[i];
+        if (!std::isfinite(sum.x + sum.y + sum.z))
+          bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
       }
-      for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {
-        const int k = jref_[r];
-        f -= pair_force_[k];
-        t += pair_torque_j_[k];
-      }
-      p_.f[i] = f;
-      p_.t[i] = t;
-      // Most particles of a bed are near no wall and hold no wall contact: no call for them.
-      if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
-        wall_contacts(law, static_cast<int>(i), loads, near_limit, worst);
-      if (!kick) continue;
-      p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
-      p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
-      // One test of the sum: a NaN or an infinity in any component makes it non-finite (a
-      // finite state overflows it only beyond ~1e307 m or m/s).
-      const Vec3 sum = p_.x[i] + p_.v[i] + p_.w[i];
-      if (!std::isfinite(sum.x + sum.y + sum.z))
-        bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
     }
   }
   for (std::size_t w = 0; w < nw; ++w) {

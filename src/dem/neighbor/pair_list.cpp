@@ -55,7 +55,7 @@ long CellGrid::build(const Vec3& lo, const Vec3& hi, double min_cell, const std:
 void CellGrid::pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
                      std::vector<Pair>& out) const {
   const int n = static_cast<int>(x.size());
-  constexpr int CHUNK = 1024;
+  constexpr int CHUNK = 128;  // small enough that two threads share a 1,500-sphere bed evenly
   const int nchunk = (n + CHUNK - 1) / CHUNK;
   std::vector<std::vector<Pair>> chunk_pairs(nchunk);
 #pragma omp parallel for schedule(dynamic, 1) if (nchunk > 1)
