@@ -139,8 +139,8 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
         rj = of(a.radius, gj);
         pp = lanes::Params<W>::of_lanes(
             [&](int l) -> const PairParams& { return params_of(gi[l], gj[l]); });
-        e = {lanes::harmonic_finite(ri, rj), lanes::harmonic_finite(of(a.mass, gi), of(a.mass, gj)),
-             lanes::harmonic_finite(of(a.inertia, gi), of(a.inertia, gj))};
+        e = {harmonic_finite(ri, rj), harmonic_finite(of(a.mass, gi), of(a.mass, gj)),
+             harmonic_finite(of(a.inertia, gi), of(a.inertia, gj))};
       }
       const V d = lanes::gather<W>(x, gi) - lanes::gather<W>(x, gj);
       const R dist = lanes::sqrt(lanes::norm2(d));

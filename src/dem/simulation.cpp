@@ -325,6 +325,14 @@ LawChoice Simulation::law() const {
 void Simulation::choose_law() {
   law_ = law();
   force_fn_ = visit_law(law_, [](const auto& l) { return force_fn_for(l); });
+  const int asked = options_.pair_lanes;
+  if (asked != 0 && asked != 1 && asked != 2 && asked != 4)
+    throw InputError("simulation: pair_lanes must be 0, 1, 2 or 4, not " + std::to_string(asked));
+  const bool lanes = visit_law(law_, [](const auto& l) {
+    return lanes::has_lanes<std::decay_t<decltype(l)>>;
+  });
+  pair_width_ = !lanes ? 1 : asked == 0 ? 4 : asked;
+  if (pair_width_ == 4 && !has_avx2()) pair_width_ = 2;
 }
 
 void Simulation::initialize() {
@@ -655,14 +663,7 @@ void Simulation::compute_forces(bool kick) {
                 nmat_,              uniform_.material,    uniform_.radius,
                 uniform_.eff,       wc,                   dt,
                 near_limit};
-  int width = 1;
-  if constexpr (lanes::has_lanes<Law>) {
-    width = options_.pair_lanes == 0 ? 4 : options_.pair_lanes;
-    if (width == 4 && !has_avx2()) width = 2;
-    if (width != 1 && width != 2 && width != 4)
-      throw InputError("simulation: pair_lanes must be 0, 1, 2 or 4, not " +
-                       std::to_string(options_.pair_lanes));
-  }
+  const int width = pair_width_;
   auto pair_loop = [&]<bool Uniform>(int k0, int k1, double& worst_here) {
     if constexpr (lanes::has_lanes<Law>) {
       if (width == 4) return pair_range_avx2<Law, Uniform>(law, loop, k0, k1, worst_here);

@@ -194,6 +194,7 @@ class Simulation {
   bool initialized_ = false;
   int threads_ = 1;
   ForceFn force_fn_ = nullptr;
+  int pair_width_ = 1;  // pairs the pair loop takes at once (choose_law(): pair_lanes, AVX2)
   LawChoice law_;  // chosen at initialisation; compute_forces<Law> reads its models from here
 
   // Neighbour state.

@@ -89,9 +89,9 @@ int lanes_match(const Law& law, std::mt19937_64& rng, double dt) {
   };
   const Params<W> pp = Params<W>::of_lanes([&](int l) -> const PairParams& { return q[l].params; });
   const Real<W> ri = real(&RandomPair::r_i), rj = real(&RandomPair::r_j);
-  const Effective<W> e{harmonic_finite(ri, rj),
-                       harmonic_finite(real(&RandomPair::m_i), real(&RandomPair::m_j)),
-                       harmonic_finite(real(&RandomPair::i_i), real(&RandomPair::i_j))};
+  const Effective<W> e{dem::harmonic_finite(ri, rj),
+                       dem::harmonic_finite(real(&RandomPair::m_i), real(&RandomPair::m_j)),
+                       dem::harmonic_finite(real(&RandomPair::i_i), real(&RandomPair::i_j))};
   const Point<W> cp = make_pair_contact<W>(e, vec(&RandomPair::normal), real(&RandomPair::overlap),
                                            ri, rj, vec(&RandomPair::v_i), vec(&RandomPair::w_i),
                                            vec(&RandomPair::v_j), vec(&RandomPair::w_j), dt);

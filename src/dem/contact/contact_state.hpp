@@ -63,8 +63,12 @@ struct WallConventions {
 
 /// x * y / (x + y), or x when y is infinite (a wall).
 FT4DEM_KERNEL double harmonic(double x, double y) { return std::isinf(y) ? x : x * y / (x + y); }
-/// harmonic() of a finite y (a particle partner), without the test for infinity.
-FT4DEM_KERNEL double harmonic_finite(double x, double y) { return x * y / (x + y); }
+/// harmonic() of a finite y (a particle partner), without the test for infinity; also of the
+/// lanes of the pair loop (contact/lanes.hpp), element by element.
+template <class R>
+FT4DEM_KERNEL R harmonic_finite(R x, R y) {
+  return x * y / (x + y);
+}
 
 /// A contact as the force loop needs it: the models' state and the two lever arms.
 struct ContactPoint {

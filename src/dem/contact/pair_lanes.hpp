@@ -1,5 +1,5 @@
 #pragma once
-/// The contact law of LANES particle pairs at once (lanes.hpp), for the laws whose slots have a
+/// The contact law of W particle pairs at once (lanes.hpp), for the laws whose slots have a
 /// lane form: normal `hertz`, tangential `mindlin`, rolling `none` or `cdt`, cohesion `none` or
 /// `sjkr2` -- the FT4 decks' laws. Every line is the scalar kernel's (kernels.hpp,
 /// contact_state.hpp, contact_law.hpp) with its operations in the same order and its branches
@@ -42,7 +42,7 @@ struct Params {
   }
 };
 
-/// kernels::ContactState of LANES particle pairs (the fields these models read).
+/// kernels::ContactState of W particle pairs (the fields these models read).
 template <int W>
 struct State {
   V3<W> normal;
@@ -56,12 +56,6 @@ template <int W>
 struct Effective {
   Real<W> r_eff, m_eff, i_eff;
 };
-
-/// harmonic_finite() lane by lane.
-template <class R>
-FT4DEM_LANE R harmonic_finite(R x, R y) {
-  return x * y / (x + y);
-}
 
 /// make_contact_from<Partner::particle>() of the lanes: the state and the two lever arms.
 template <int W>
