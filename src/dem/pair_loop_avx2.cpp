@@ -1,15 +1,22 @@
-// The pair loop at four lanes (pair_loop.hpp), built with -mavx2 (src/dem/CMakeLists.txt; no
+// The pair loop and the wall law at four lanes (pair_loop.hpp, wall_loop.hpp), built with -mavx2 (src/dem/CMakeLists.txt; no
 // -mfma: a fused multiply-add would round differently from the scalar law). This file holds
-// nothing else: every function it uses is inlined into pair_range_avx2, so no copy of a shared
+// nothing else: every function it uses is inlined into pair_range_avx2 and wall_range_avx2, so no copy of a shared
 // inline function built for AVX2 can stand in for the others' (the build checks this, see
 // src/dem/CMakeLists.txt).
 #include "dem/pair_loop.hpp"
+#include "dem/wall_loop.hpp"
 
 namespace ft4dem::dem {
 
 template <class Law, bool Uniform>
 void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, double& worst) {
   pair_range<4, Law, Uniform>(law, a, k_begin, k_end, worst);
+}
+
+template <class Law>
+void wall_range_avx2(const Law& law, const WallLoop& a, const WallItem* items, int n,
+                     WallResult* out) {
+  wall_range<4, Law>(law, a, items, n, out);
 }
 
 #define FT4DEM_AVX2_LAW(ROLLING, COHESION)                                                      \
@@ -20,7 +27,10 @@ void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, 
   template void pair_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>, \
                                 false>(                                                         \
       const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
-      int, int, double&);
+      int, int, double&);                                                                       \
+  template void wall_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>>( \
+      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const WallLoop&,    \
+      const WallItem*, int, WallResult*);
 FT4DEM_AVX2_LAW(RollingNone, CohesionNone)
 FT4DEM_AVX2_LAW(RollingNone, CohesionSjkr2)
 FT4DEM_AVX2_LAW(RollingCdt, CohesionNone)

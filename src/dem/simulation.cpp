@@ -16,6 +16,7 @@
 #include "dem/geometry/primitives.hpp"
 #include "dem/pair_loop.hpp"
 #include "dem/state_file.hpp"
+#include "dem/wall_loop.hpp"
 
 namespace ft4dem::dem {
 
@@ -672,13 +673,26 @@ void Simulation::compute_forces(bool kick) {
     pair_range<1, Law, Uniform>(law, loop, k0, k1, worst_here);
   };
 
-  // 2. Per particle: gather pairs, walls, gravity, then (when stepping) the second half kick.
+  // 2. Per chunk of particles: gather each particle's pairs and gravity, and find its wall and
+  //    mesh contacts (matched to their history); then the law of the chunk's wall contacts,
+  //    four at a time where the law has a lane form (wall_loop.hpp); then each particle's wall
+  //    forces summed in order and (when stepping) its second half kick.
   //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
   //    sums do not depend on the thread count or on which thread took which chunk.
   //    Both loops run in one parallel region, a barrier between them (one fork and join fewer
   //    per step: BENCHMARKS.md, "The pair loop in lanes").
   const std::size_t nw = walls_.size();
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
+  const WallLoop wall_loop{p_.x.data(),      p_.v.data(),    p_.w.data(), p_.radius.data(),
+                           p_.mass.data(),   p_.inertia.data(), wc,       dt};
+  auto wall_law = [&](const WallItem* items, int count, WallResult* out) {
+    if constexpr (lanes::has_lanes<Law>) {
+      if (width == 4) return wall_range_avx2<Law>(law, wall_loop, items, count, out);
+      if (width == 2) return wall_range<2, Law>(law, wall_loop, items, count, out);
+    }
+    wall_range<1, Law>(law, wall_loop, items, count, out);
+  };
+  const bool reaction = options_.rolling_reaction_on_walls;
   const double h = 0.5 * dt;
   const bool one_kind = uniform_.on;
   const double h_m = one_kind ? h / uniform_.mass : 0.0;
@@ -694,10 +708,14 @@ void Simulation::compute_forces(bool kick) {
     else pair_loop.template operator()<false>(k0, k1, worst);
     // Every pair's results are stored before any particle gathers them.
 #pragma omp barrier
+    thread_local std::vector<WallItem> items;  // the chunk's wall contacts, by particle
+    thread_local std::vector<WallResult> results;
     for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
       WallLoad* loads = nw ? &chunk_loads_[static_cast<std::size_t>(ch) * nw] : nullptr;
+      const std::size_t begin = std::size_t(ch) * FORCE_CHUNK;
       const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
-      for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
+      items.clear();
+      for (std::size_t i = begin; i < end; ++i) {
         Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
         Vec3 t{};
         for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
@@ -713,7 +731,31 @@ void Simulation::compute_forces(bool kick) {
         p_.t[i] = t;
         // Most particles of a bed are near no wall and hold no wall contact: no call for them.
         if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
-          wall_contacts(law, static_cast<int>(i), loads, near_limit, worst);
+          find_wall_contacts(static_cast<int>(i), items, near_limit, worst);
+      }
+      const int nitems = static_cast<int>(items.size());
+      results.resize(items.size());
+      if (nitems) wall_law(items.data(), nitems, results.data());
+      int k = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (k < nitems && items[k].i == static_cast<int>(i)) {
+          // The contacts in the order found (slot s is the particle's s-th contact).
+          Vec3 f = p_.f[i], t = p_.t[i];
+          WallSlot* slot = &wall_slots_[i * MAX_WALL_CONTACTS];
+          for (; k < nitems && items[k].i == static_cast<int>(i); ++k, ++slot) {
+            const WallResult& o = results[k];
+            f += o.force;
+            t += o.particle_torque;
+            slot->f_normal = o.f_normal;
+            slot->f_tangential = std::sqrt(o.f_tangential2);
+            WallLoad& load = loads[items[k].wall];
+            load.force -= o.force;
+            load.torque += cross(items[k].point - walls_[items[k].wall].origin, -o.force);
+            if (reaction) load.torque -= o.torque;
+          }
+          p_.f[i] = f;
+          p_.t[i] = t;
+        }
         if (!kick) continue;
         p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
         p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
@@ -737,9 +779,8 @@ void Simulation::compute_forces(bool kick) {
   if (bad >= 0) diagnose_particle(static_cast<int>(n - bad), "has a non-finite state (NaN)");
 }
 
-template <class Law>
-void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double near_limit,
-                               double& worst) {
+void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double near_limit,
+                                    double& worst) {
   // Called only for a particle that may touch a wall or holds a wall contact (wall_any_).
   const std::uint32_t near = wall_near_[i];
   const std::size_t nw = walls_.size();
@@ -795,17 +836,15 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double ne
   WallSlot* slots = &wall_slots_[static_cast<std::size_t>(i) * MAX_WALL_CONTACTS];
   const int nold = wall_slot_count_[i];
   const int nfound = static_cast<int>(found.size());
-  if (nfound == 0) {
-    wall_slot_count_[i] = 0;
-    return;
-  }
+  wall_slot_count_[i] = nfound;
+  if (nfound == 0) return;
   // Match each contact to the nearest old contact with the same wall (history follows a
   // contact from triangle to triangle of a mesh). The new slots are written in place; the old
   // ones are read from a copy.
   old.assign(slots, slots + nold);
   bool taken[MAX_WALL_CONTACTS] = {};
   const double match2 = 0.25 * r * r;
-  Vec3 f = p_.f[i], t = p_.t[i];
+  const int material = p_.material[i];
   for (int a = 0; a < nfound; ++a) {
     const Found& fc = found[a];
     int best = -1;
@@ -821,35 +860,19 @@ void Simulation::wall_contacts(const Law& law, int i, WallLoad* loads, double ne
     WallSlot& ns = slots[a];
     ns.wall = fc.wall;
     ns.point = fc.point_body;
+    ns.overlap = fc.overlap;
     if (best >= 0) {
       taken[best] = true;
       ns.history = old[best].history;
     } else {
       ns.history = {};
     }
-    const Wall& w = walls_[fc.wall];
-    ContactBody wall_body;
-    wall_body.v = w.velocity_at(fc.point);
-    wall_body.w = w.motion.axis * w.angular_velocity;
-    wall_body.point = fc.point;
-    const ContactPoint cp = make_contact_with<Partner::wall>(fc.normal, fc.overlap, x, body(i),
-                                                             wall_body, options_.wall, dt_);
     if (fc.overlap > near_limit * r) worst = std::max(worst, fc.overlap / r);
-    const ContactOutput out =
-        law.apply(pair_params(p_.material[i], w.material), cp.state, ns.history);
-    f += out.force;
-    t += cross(cp.arm_i, out.force) + out.torque;
-    ns.overlap = fc.overlap;
-    ns.f_normal = out.f_normal;
-    ns.f_tangential = out.f_tangential();
-    WallLoad& load = loads[fc.wall];
-    load.force -= out.force;
-    load.torque += cross(fc.point - w.origin, -out.force);
-    if (options_.rolling_reaction_on_walls) load.torque -= out.torque;
+    const Wall& w = walls_[fc.wall];
+    items.push_back({i, fc.wall, &ns.history, &pair_params(material, w.material), fc.normal,
+                     fc.point, w.velocity_at(fc.point), w.motion.axis * w.angular_velocity,
+                     fc.overlap});
   }
-  wall_slot_count_[i] = nfound;
-  p_.f[i] = f;
-  p_.t[i] = t;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -16,6 +16,8 @@
 
 namespace ft4dem::dem {
 
+struct WallItem;  // wall_loop.hpp
+
 struct SimulationOptions {
   Vec3 domain_lo{-1.0, -1.0, -1.0};  ///< m; a particle leaving the box stops the run
   Vec3 domain_hi{1.0, 1.0, 1.0};
@@ -31,9 +33,10 @@ struct SimulationOptions {
   /// OpenMP offers (BENCHMARKS.md, "Two threads that help": 1.63x on the 1,700-sphere FT4 bed,
   /// 0.96x on a 500-sphere box bed).
   int threads = 0;
-  /// How many touching pairs the pair loop computes at once where the law has a lane form
-  /// (pair_loop.hpp): 0 = the most this processor allows (4 with AVX2, else 2), or 1, 2 or 4
-  /// (4 without AVX2 is 2). The same bits for every choice (tests/physics/lanes_test.cpp).
+  /// How many touching pairs the pair loop, and how many wall contacts the wall law, computes
+  /// at once where the law has a lane form (pair_loop.hpp, wall_loop.hpp): 0 = the most this
+  /// processor allows (4 with AVX2, else 2), or 1, 2 or 4 (4 without AVX2 is 2). The same bits
+  /// for every choice (tests/physics/lanes_test.cpp).
   int pair_lanes = 0;
 };
 
@@ -160,9 +163,10 @@ class Simulation {
   /// Forces at the current state; with `kick`, also the second half kick of the step.
   template <class Law>
   void compute_forces(bool kick);
-  template <class Law>
-  void wall_contacts(const Law& law, int i, WallLoad* chunk_loads, double near_limit,
-                     double& worst_fraction);
+  /// Particle i's wall and mesh contacts: found, matched to its slots' history (slot s its
+  /// s-th contact), appended to `items` for the law (compute_forces).
+  void find_wall_contacts(int i, std::vector<WallItem>& items, double near_limit,
+                          double& worst_fraction);
   /// Particle i as a contact body.
   ContactBody body(int i) const {
     return {p_.v[i], p_.w[i], p_.radius[i], p_.mass[i], p_.inertia[i], {}};
@@ -194,7 +198,7 @@ class Simulation {
   bool initialized_ = false;
   int threads_ = 1;
   ForceFn force_fn_ = nullptr;
-  int pair_width_ = 1;  // pairs the pair loop takes at once (choose_law(): pair_lanes, AVX2)
+  int pair_width_ = 1;  // pairs (and wall contacts) taken at once (choose_law(): pair_lanes, AVX2)
   LawChoice law_;  // chosen at initialisation; compute_forces<Law> reads its models from here
 
   // Neighbour state.

@@ -1,5 +1,6 @@
-// The pair loop computes touching pairs two or four at a time (dem/pair_loop.hpp,
-// dem/contact/pair_lanes.hpp): each lane must give the scalar law's bits. Checked on the kernels
+// The pair loop computes touching pairs, and the wall law wall contacts, two or four at a time
+// (dem/pair_loop.hpp, dem/wall_loop.hpp, dem/contact/pair_lanes.hpp): each lane must give the
+// scalar law's bits. Checked on the kernels
 // at two lanes, over random contacts that stick, slide, twist and roll, for every law with a lane
 // form and every option of its slots; and on whole simulations (a box of settling spheres with a
 // paddle, spheres of one radius and of several, each option of the law's slots) run one pair at a
@@ -14,6 +15,7 @@
 
 #include "dem/contact/pair_lanes.hpp"
 #include "dem/pair_loop.hpp"
+#include "dem/wall_loop.hpp"
 #include "physics_util.hpp"
 
 namespace ft4dem::physics_test {
@@ -136,7 +138,125 @@ void check_law(const Rolling& rolling, const Cohesion& cohesion, std::uint64_t s
   }
 }
 
+// The wall law (wall_loop.hpp) at width W against one contact at a time, on `count` random
+// contacts of `np` particles (several contacts per particle, some particles in more than one
+// group): -1 at a bit that differs, else how many contacts slid.
+template <int W, class Law>
+int walls_match(const Law& law, const dem::WallConventions& wc, std::mt19937_64& rng,
+                int count) {
+  constexpr int np = 16;
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.2, 1.0);
+  auto vec = [&](double s) { return Vec3{u(rng) * s, u(rng) * s, u(rng) * s}; };
+  std::vector<Vec3> x(np), v(np), w(np);
+  std::vector<double> radius(np), mass(np), inertia(np);
+  for (int i = 0; i < np; ++i) {
+    x[i] = vec(1e-2);
+    v[i] = vec(rng() % 3 == 0 ? 1e-4 : 0.5);
+    w[i] = vec(50.0);
+    radius[i] = 1e-3 * pos(rng);
+    mass[i] = 1e-5 * pos(rng);
+    inertia[i] = 1e-12 * pos(rng);
+  }
+  std::vector<PairParams> params(4);
+  for (PairParams& p : params) {
+    p.y_eff = 1e7 * pos(rng);
+    p.g_eff = 4e6 * pos(rng);
+    p.beta = -0.5 * pos(rng);
+    p.mu_s = 0.6 * pos(rng);
+    p.mu_r = rng() % 4 == 0 ? 0.0 : 0.3 * pos(rng);
+    p.cohesion = 1e5 * pos(rng);
+  }
+  std::vector<dem::WallItem> items(count);
+  std::vector<ContactHistory> hist(count);
+  for (int k = 0; k < count; ++k) {
+    dem::WallItem& it = items[k];
+    it.i = static_cast<int>(rng() % np);
+    it.wall = static_cast<int>(rng() % 3);
+    it.params = &params[rng() % params.size()];
+    it.normal = normalized(vec(1.0));
+    it.overlap = 1e-5 * pos(rng);
+    it.point = x[it.i] - it.normal * (radius[it.i] - it.overlap);
+    it.wall_v = rng() % 2 ? Vec3{} : vec(0.5);
+    it.wall_w = rng() % 2 ? Vec3{} : vec(20.0);
+    hist[k].shear = vec(rng() % 2 ? 1e-7 : 1e-5);
+  }
+  const dem::WallLoop a{x.data(), v.data(), w.data(), radius.data(), mass.data(), inertia.data(),
+                        wc, 1e-6};
+  std::vector<Vec3> shear0(count);
+  for (int k = 0; k < count; ++k) shear0[k] = hist[k].shear;
+  std::vector<ContactHistory> hist_one = hist;
+  std::vector<dem::WallItem> items_one = items;
+  for (int k = 0; k < count; ++k) {
+    items[k].history = &hist[k];
+    items_one[k].history = &hist_one[k];
+  }
+  std::vector<dem::WallResult> one(count), lanes(count);
+  dem::wall_range<1>(law, a, items_one.data(), count, one.data());
+  if constexpr (W == 4) dem::wall_range_avx2(law, a, items.data(), count, lanes.data());
+  else dem::wall_range<W>(law, a, items.data(), count, lanes.data());
+  int slid = 0;
+  for (int k = 0; k < count; ++k) {
+    const dem::WallResult &p = one[k], &q = lanes[k];
+    if (!(same_bits(p.force, q.force) && same_bits(p.torque, q.torque) &&
+          same_bits(p.particle_torque, q.particle_torque) && same_bits(p.f_normal, q.f_normal) &&
+          same_bits(p.f_tangential2, q.f_tangential2) &&
+          same_bits(hist[k].shear, hist_one[k].shear)))
+      return -1;
+    // The tangential slot alone, on the elastic-and-damped normal force: did it slide?
+    const dem::WallItem& it = items[k];
+    dem::ContactBody wall;
+    wall.v = it.wall_v;
+    wall.w = it.wall_w;
+    wall.point = it.point;
+    const dem::ContactBody body{v[it.i], w[it.i], radius[it.i], mass[it.i], inertia[it.i], {}};
+    const dem::ContactPoint cp = dem::make_contact_with<dem::Partner::wall>(
+        it.normal, it.overlap, x[it.i], body, wall, wc, 1e-6);
+    Vec3 s0 = shear0[k];
+    const double f_n = dem::kernels::hertz_normal(*it.params, cp.state, false).f_total;
+    slid += dem::kernels::mindlin_tangential(*it.params, cp.state, f_n, s0).sliding;
+  }
+  return slid;
+}
+
 }  // namespace
+
+TEST(PhysicsLanes, TheWallLawGivesTheScalarBitsInEachLaneForEveryWallConvention) {
+  using Law = dem::ContactLaw<dem::NormalHertz, dem::TangentialMindlin, dem::RollingCdt,
+                              dem::CohesionSjkr2>;
+  std::mt19937_64 rng(7);
+  constexpr int COUNT = 4003;  // not a multiple of the width: the last contacts go alone
+  for (int arm = 0; arm < 2; ++arm)
+    for (bool spin : {false, true})
+      for (bool scale : {false, true})
+        for (bool torsion : {false, true}) {
+          dem::WallConventions wc;
+          wc.lever_arm = arm ? dem::WallLeverArm::surface_point : dem::WallLeverArm::half_overlap;
+          wc.wall_spin_in_rolling = spin;
+          wc.scale_rolling_rate = scale;
+          wc.cohesion_radius_factor = spin ? 0.5 : 1.0;
+          SCOPED_TRACE("lever arm " + std::to_string(arm) + ", spin " + std::to_string(spin) +
+                       ", scale " + std::to_string(scale) + ", torsion " +
+                       std::to_string(torsion));
+          const Law law{dem::NormalHertz{torsion}, {}, dem::RollingCdt{!torsion, torsion},
+                        dem::CohesionSjkr2{spin}};
+          const int slid = walls_match<2>(law, wc, rng, COUNT);
+          ASSERT_GE(slid, 0) << "a contact at two lanes differs in a bit from the scalar law";
+          EXPECT_GT(slid, COUNT / 10);
+          EXPECT_LT(slid, COUNT * 9 / 10);
+          if (dem::has_avx2()) {
+            ASSERT_GE(walls_match<4>(law, wc, rng, COUNT), 0)
+                << "a contact at four lanes differs in a bit from the scalar law";
+          }
+        }
+  // A law without rolling resistance or cohesion.
+  const dem::ContactLaw<dem::NormalHertz, dem::TangentialMindlin, dem::RollingNone,
+                        dem::CohesionNone>
+      plain{};
+  EXPECT_GE(walls_match<2>(plain, dem::WallConventions{}, rng, COUNT), 0);
+  if (dem::has_avx2()) {
+    EXPECT_GE(walls_match<4>(plain, dem::WallConventions{}, rng, COUNT), 0);
+  }
+}
 
 TEST(PhysicsLanes, EveryLawWithALaneFormGivesTheScalarBitsInEachLane) {
   static_assert(dem::lanes::has_lanes<

@@ -1,10 +1,11 @@
 #pragma once
-/// The contact law of W particle pairs at once (lanes.hpp), for the laws whose slots have a
-/// lane form: normal `hertz`, tangential `mindlin`, rolling `none` or `cdt`, cohesion `none` or
-/// `sjkr2` -- the FT4 decks' laws. Every line is the scalar kernel's (kernels.hpp,
-/// contact_state.hpp, contact_law.hpp) with its operations in the same order and its branches
-/// as selects, so each lane gives ContactLaw::apply's bits (tests/physics/lanes_test.cpp); a
-/// change to a kernel must be made in both, and that test fails until it is.
+/// The contact law of W particle pairs at once (lanes.hpp; apply() also of W wall contacts,
+/// wall_loop.hpp), for the laws whose slots have a lane form: normal `hertz`, tangential
+/// `mindlin`, rolling `none` or `cdt`, cohesion `none` or `sjkr2` -- the FT4 decks' laws. Every
+/// line is the scalar kernel's (kernels.hpp, contact_state.hpp, contact_law.hpp) with its
+/// operations in the same order and its branches as selects, so each lane gives
+/// ContactLaw::apply's bits (tests/physics/lanes_test.cpp); a change to a kernel must be made in
+/// both, and that test fails until it is.
 #include <type_traits>
 
 #include "dem/contact/lanes.hpp"
