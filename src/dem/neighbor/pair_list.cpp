@@ -66,22 +66,22 @@ void CellGrid::pairs(const std::vector<Vec3>& x, const std::vector<double>& radi
       row.clear();
       const int c = particle_cell_[i];
       const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
+      // The three cells of a row along x are consecutive, and so are their particles in
+      // cell_items_: one run of them per row, nine rows.
+      const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= nz_) continue;
         for (int dy = -1; dy <= 1; ++dy) {
           const int y = cy + dy;
           if (y < 0 || y >= ny_) continue;
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = cx + dx;
-            if (xx < 0 || xx >= nx_) continue;
-            const int cell = (z * ny_ + y) * nx_ + xx;
-            for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-              const int j = cell_items_[k];
-              if (j <= i) continue;
-              const double cut = radius[i] + radius[j] + skin;
-              if (norm2(x[i] - x[j]) < cut * cut) row.push_back({i, j});
-            }
+          const int row0 = (z * ny_ + y) * nx_;
+          const int end = cell_start_[row0 + x_hi + 1];
+          for (int k = cell_start_[row0 + x_lo]; k < end; ++k) {
+            const int j = cell_items_[k];
+            if (j <= i) continue;
+            const double cut = radius[i] + radius[j] + skin;
+            if (norm2(x[i] - x[j]) < cut * cut) row.push_back({i, j});
           }
         }
       }
