@@ -115,6 +115,7 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 // over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
 // the law). The two loops are split separately: they need not cost alike per chunk.
 void Simulation::partition_chunks() {
+  const std::vector<int> present = std::move(thread_chunk_);  // the costs are summed by it
   thread_chunk_.clear();
   thread_pair_chunk_.clear();
   const std::size_t n = p_.size();
@@ -129,7 +130,10 @@ void Simulation::partition_chunks() {
   const int nchunk = chunk_count(n);
   std::vector<double> pair_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
   std::vector<double> particle_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
-  for (int ch = 0; ch < nchunk; ++ch) {
+  // Each chunk's cost, by the threads' present runs of chunks (their particles' data is in their
+  // cores' caches), then summed in order.
+#pragma omp parallel if (nchunk >= PARALLEL_MIN_CHUNKS)
+  for (auto [ch, c1] = my_chunks(present, nchunk); ch < c1; ++ch) {
     const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
     double cp = 0.0, cq = 0.0;
     for (std::size_t i = b; i < e; ++i) {
@@ -148,8 +152,12 @@ void Simulation::partition_chunks() {
         cq += 200.0 + 70.0 * candidates + 600.0 * wall_slot_count_[i];
       }
     }
-    pair_cost[ch + 1] = pair_cost[ch] + cp;
-    particle_cost[ch + 1] = particle_cost[ch] + cq;
+    pair_cost[ch + 1] = cp;
+    particle_cost[ch + 1] = cq;
+  }
+  for (int ch = 0; ch < nchunk; ++ch) {
+    pair_cost[ch + 1] += pair_cost[ch];
+    particle_cost[ch + 1] += particle_cost[ch];
   }
   thread_chunk_ = split_by_cost(particle_cost, threads_);
   thread_pair_chunk_ = split_by_cost(pair_cost, threads_);
@@ -490,40 +498,6 @@ void Simulation::rebuild() {
     std::vector<int> fill(jref_begin_.begin(), jref_begin_.end() - 1);
     for (std::size_t k = 0; k < np; ++k) jref_[fill[pairs_[k].j]++] = static_cast<int>(k);
   }
-  // Analytic walls near each particle: one beyond r + skin now stays beyond r until the next
-  // rebuild (a particle moves less than skin/2 before it), so it is skipped in the force loop.
-  // Moving analytic walls, and walls past the mask's 32 bits, are always tested.
-  wall_near_.assign(n, 0u);
-#pragma omp parallel for schedule(static) if (n > PARALLEL_MIN)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t mask = 0;
-    const double reach = p_.radius[i] + skin_;
-    for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
-      const Wall& w = walls_[k];
-      if (w.type == WallType::mesh) continue;
-      bool near = w.moves();
-      if (!near) {
-        const Vec3 xb = w.to_body(p_.x[i]);
-        switch (w.type) {
-          case WallType::plane: near = plane_contact(w.point, w.normal, xb, reach).has_value(); break;
-          case WallType::disc:
-            near = disc_contact(w.point, w.normal, w.radius, xb, reach).has_value();
-            break;
-          case WallType::cylinder: {
-            // Radial distance to the wall bounds the distance to the wall and its rims from
-            // below for a particle inside the radius.
-            const Vec3 rel = xb - w.point;
-            const double rho = norm(rel - w.normal * dot(rel, w.normal));
-            near = w.radius - rho < reach;
-            break;
-          }
-          case WallType::mesh: break;
-        }
-      }
-      if (near) mask |= 1u << k;
-    }
-    wall_near_[i] = mask;
-  }
   // Mesh candidates, found in each mesh's own frame.
   mesh_cand_begin_.assign(walls_.size(), {});
   mesh_cand_.assign(walls_.size(), {});
@@ -561,18 +535,61 @@ void Simulation::rebuild() {
       cands.insert(cands.end(), items[ch].begin(), items[ch].end());
     }
   }
-  // Whether particle i may touch any wall until the next rebuild: an analytic wall near it
-  // (moving ones always are), a wall past the mask's 32 bits, or a mesh candidate. The force
-  // loop calls wall_contacts() only for these and for particles still holding a wall contact.
+  // Per particle, by the threads' runs of chunks of the step's loops: at two threads a particle's
+  // data is in the cache of the core that stepped it, and read by the other core it cost ~220 ns
+  // a cache line (BENCHMARKS.md, "The walls' law in lanes").
+  //  - Analytic walls near it: one beyond r + skin now stays beyond r until the next rebuild (a
+  //    particle moves less than skin/2 before it), so it is skipped in the force loop. Moving
+  //    analytic walls, and walls past the mask's 32 bits, are always tested.
+  //  - Whether it may touch any wall until the next rebuild: an analytic wall near it, a wall
+  //    past the mask's 32 bits, or a mesh candidate. The force loop calls find_wall_contacts()
+  //    only for these and for particles still holding a wall contact.
+  //  - Its position now, for needs_rebuild().
+  wall_near_.assign(n, 0u);
   wall_any_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    bool any = wall_near_[i] != 0u || walls_.size() > 32;
-    for (std::size_t k = 0; k < walls_.size() && !any; ++k)
-      any = walls_[k].type == WallType::mesh &&
-            mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
-    wall_any_[i] = any;
+  x_at_build_.resize(n);
+  const int nchunk = chunk_count(n);
+#pragma omp parallel if (nchunk >= PARALLEL_MIN_CHUNKS)
+  for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
+    const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
+    for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
+      std::uint32_t mask = 0;
+      const double reach = p_.radius[i] + skin_;
+      for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
+        const Wall& w = walls_[k];
+        if (w.type == WallType::mesh) continue;
+        bool near = w.moves();
+        if (!near) {
+          const Vec3 xb = w.to_body(p_.x[i]);
+          switch (w.type) {
+            case WallType::plane:
+              near = plane_contact(w.point, w.normal, xb, reach).has_value();
+              break;
+            case WallType::disc:
+              near = disc_contact(w.point, w.normal, w.radius, xb, reach).has_value();
+              break;
+            case WallType::cylinder: {
+              // Radial distance to the wall bounds the distance to the wall and its rims from
+              // below for a particle inside the radius.
+              const Vec3 rel = xb - w.point;
+              const double rho = norm(rel - w.normal * dot(rel, w.normal));
+              near = w.radius - rho < reach;
+              break;
+            }
+            case WallType::mesh: break;
+          }
+        }
+        if (near) mask |= 1u << k;
+      }
+      wall_near_[i] = mask;
+      bool any = mask != 0u || walls_.size() > 32;
+      for (std::size_t k = 0; k < walls_.size() && !any; ++k)
+        any = walls_[k].type == WallType::mesh &&
+              mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
+      wall_any_[i] = any;
+      x_at_build_[i] = p_.x[i];
+    }
   }
-  x_at_build_ = p_.x;
   steps_at_build_ = steps_;
   ++builds_;
   partition_chunks();
