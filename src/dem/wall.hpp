@@ -125,14 +125,15 @@ struct Wall {
     cos_angle = std::cos(angle);
     sin_angle = std::sin(angle);
   }
-  Vec3 to_body(const Vec3& p) const {
-    return rotate_cs(p - origin, motion.axis, cos_angle, -sin_angle);
-  }
-  Vec3 to_world(const Vec3& p) const {
-    return origin + rotate_cs(p, motion.axis, cos_angle, sin_angle);
-  }
-  Vec3 dir_to_world(const Vec3& d) const {
-    return rotate_cs(d, motion.axis, cos_angle, sin_angle);
+  Vec3 to_body(const Vec3& p) const { return turned(p - origin, -sin_angle); }
+  Vec3 to_world(const Vec3& p) const { return origin + turned(p, sin_angle); }
+  Vec3 dir_to_world(const Vec3& d) const { return turned(d, sin_angle); }
+  /// rotate_cs(v, motion.axis, cos_angle, s). At angle 0 (cos 1, sin 0: a wall that does not
+  /// turn) the formula adds only zeros to each component, so a vector none of whose components
+  /// is zero comes out as it went in: it is returned without the arithmetic, the same bits.
+  Vec3 turned(const Vec3& v, double s) const {
+    if (cos_angle == 1.0 && s == 0.0 && v.x != 0.0 && v.y != 0.0 && v.z != 0.0) return v;
+    return rotate_cs(v, motion.axis, cos_angle, s);
   }
   /// Velocity of the body at world point p.
   Vec3 velocity_at(const Vec3& p) const {

@@ -3,7 +3,9 @@
 // load on a rotating mesh body equals the reaction of the particle forces.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/rng.hpp"
 #include "dem/geometry/mesh_grid.hpp"
@@ -224,6 +226,42 @@ TEST(PhysicsMesh, RotatingBodyLoadEqualsParticleReaction) {
     }
     std::printf("[measured] paddle variant %d: force mismatch %.3g, torque mismatch %.3g, "
                 "without rolling reaction %.3g\n", variant, worst_f, worst_t, rolling_gap);
+  }
+}
+
+// A wall's frame changes (Wall::to_body, to_world, dir_to_world) skip the rotation's arithmetic
+// at angle 0 for vectors without a zero component: the same bits as the formula, for every
+// vector -- zeros of either sign included -- at angle 0 (and -0) and at an angle that turns.
+TEST(PhysicsWall, FrameChangesGiveTheRotationsBitsAtAngleZeroAndTurned) {
+  auto bits = [](const Vec3& a) {
+    return std::array<std::uint64_t, 3>{std::bit_cast<std::uint64_t>(a.x),
+                                        std::bit_cast<std::uint64_t>(a.y),
+                                        std::bit_cast<std::uint64_t>(a.z)};
+  };
+  Rng rng(11);
+  for (double angle : {0.0, -0.0, 0.3}) {
+    Wall w;
+    w.motion.axis = normalized(Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
+    w.origin = {0.01, -0.02, 0.03};
+    w.cos_angle = std::cos(angle);
+    w.sin_angle = std::sin(angle);
+    int zeros = 0;
+    for (int n = 0; n < 2000; ++n) {
+      Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+      for (int d = 0; d < 3; ++d)  // some components +0 or -0
+        if (n % 5 == d) v[d] = n % 2 ? 0.0 : -0.0;
+      const Vec3 p = v + w.origin;  // to_body's difference p - origin is v again, or near it
+      zeros += v.x == 0.0 || v.y == 0.0 || v.z == 0.0;
+      EXPECT_EQ(bits(w.to_body(p)), bits(rotate_cs(p - w.origin, w.motion.axis, w.cos_angle,
+                                                   -w.sin_angle)));
+      EXPECT_EQ(bits(w.to_world(v)),
+                bits(w.origin + rotate_cs(v, w.motion.axis, w.cos_angle, w.sin_angle)));
+      EXPECT_EQ(bits(w.dir_to_world(v)),
+                bits(rotate_cs(v, w.motion.axis, w.cos_angle, w.sin_angle)));
+      const Vec3 b = w.to_body(v);  // the body frame of a point at the origin's offset
+      EXPECT_EQ(bits(b), bits(rotate_cs(v - w.origin, w.motion.axis, w.cos_angle, -w.sin_angle)));
+    }
+    EXPECT_GT(zeros, 1000);
   }
 }
 
