@@ -35,9 +35,8 @@ constexpr int FORCE_CHUNK = 64;
 int chunk_count(std::size_t particles) {
   return static_cast<int>((particles + FORCE_CHUNK - 1) / FORCE_CHUNK);
 }
-// Below this many items a loop runs on one thread: a parallel region costs more than it saves.
-constexpr std::size_t PARALLEL_MIN = 4096;
-// Below this many chunks the step's loops run on one thread.
+// Below this many chunks the step's loops (and the rebuild's loops by chunks) run on one thread:
+// a parallel region costs more than it saves.
 constexpr int PARALLEL_MIN_CHUNKS = 3;
 
 std::string fmt(double v) {
