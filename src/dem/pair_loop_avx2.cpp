@@ -1,8 +1,8 @@
-// The pair loop and the wall law at four lanes (pair_loop.hpp, wall_loop.hpp), built with -mavx2 (src/dem/CMakeLists.txt; no
-// -mfma: a fused multiply-add would round differently from the scalar law). This file holds
-// nothing else: every function it uses is inlined into pair_range_avx2 and wall_range_avx2, so no copy of a shared
-// inline function built for AVX2 can stand in for the others' (the build checks this, see
-// src/dem/CMakeLists.txt).
+// The pair loop and the walls' law at four lanes (pair_loop.hpp, wall_loop.hpp), built with
+// -mavx2 (src/dem/CMakeLists.txt; no -mfma: a fused multiply-add would round differently from
+// the scalar law). This file holds nothing else: every function it uses is inlined into
+// pair_range_avx2 and wall_range_avx2, so no copy of a shared inline function built for AVX2 can
+// stand in for the others' (the build checks this, see src/dem/CMakeLists.txt).
 #include "dem/pair_loop.hpp"
 #include "dem/wall_loop.hpp"
 
@@ -14,7 +14,7 @@ void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, 
 }
 
 template <class Law>
-void wall_range_avx2(const Law& law, const WallLoop& a, const WallItem* items, int n,
+void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, int n,
                      WallResult* out) {
   wall_range<4, Law>(law, a, items, n, out);
 }
@@ -29,7 +29,7 @@ void wall_range_avx2(const Law& law, const WallLoop& a, const WallItem* items, i
       const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
       int, int, double&);                                                                       \
   template void wall_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>>( \
-      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const WallLoop&,    \
+      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
       const WallItem*, int, WallResult*);
 FT4DEM_AVX2_LAW(RollingNone, CohesionNone)
 FT4DEM_AVX2_LAW(RollingNone, CohesionSjkr2)

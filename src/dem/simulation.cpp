@@ -699,14 +699,12 @@ void Simulation::compute_forces(bool kick) {
   //    per step: BENCHMARKS.md, "The pair loop in lanes").
   const std::size_t nw = walls_.size();
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
-  const WallLoop wall_loop{p_.x.data(),      p_.v.data(),    p_.w.data(), p_.radius.data(),
-                           p_.mass.data(),   p_.inertia.data(), wc,       dt};
   auto wall_law = [&](const WallItem* items, int count, WallResult* out) {
     if constexpr (lanes::has_lanes<Law>) {
-      if (width == 4) return wall_range_avx2<Law>(law, wall_loop, items, count, out);
-      if (width == 2) return wall_range<2, Law>(law, wall_loop, items, count, out);
+      if (width == 4) return wall_range_avx2<Law>(law, loop, items, count, out);
+      if (width == 2) return wall_range<2, Law>(law, loop, items, count, out);
     }
-    wall_range<1, Law>(law, wall_loop, items, count, out);
+    wall_range<1, Law>(law, loop, items, count, out);
   };
   const bool reaction = options_.rolling_reaction_on_walls;
   const double h = 0.5 * dt;

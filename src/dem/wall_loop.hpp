@@ -6,9 +6,7 @@
 /// last, incomplete group and every contact with W = 1 one at a time -- the same bits
 /// (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp for processors with
 /// AVX2 (wall_range_avx2).
-#include "dem/contact/law_registry.hpp"
-#include "dem/contact/pair_lanes.hpp"
-#include "dem/material.hpp"
+#include "dem/pair_loop.hpp"
 
 namespace ft4dem::dem {
 
@@ -34,21 +32,10 @@ struct WallResult {
   double f_tangential2;  ///< |tangential force|^2, N^2
 };
 
-/// The particle arrays and constants the wall law reads.
-struct WallLoop {
-  const Vec3* __restrict x;
-  const Vec3* __restrict v;
-  const Vec3* __restrict w;
-  const double* __restrict radius;
-  const double* __restrict mass;
-  const double* __restrict inertia;
-  WallConventions wc;
-  double dt;
-};
-
-/// The law of items[0, n), results to out[0, n).
+/// The law of items[0, n), results to out[0, n); of `a` it reads the particles' x, v, w,
+/// radius, mass and inertia, and wc and dt (the pair loop's arrays and constants).
 template <int W, class Law>
-FT4DEM_KERNEL void wall_range(const Law& law, const WallLoop& a, const WallItem* items, int n,
+FT4DEM_KERNEL void wall_range(const Law& law, const PairLoop& a, const WallItem* items, int n,
                               WallResult* out) {
   auto one = [&](int k) {
     const WallItem& it = items[k];
@@ -118,7 +105,7 @@ FT4DEM_KERNEL void wall_range(const Law& law, const WallLoop& a, const WallItem*
 /// wall_range<4, Law> built for AVX2 (pair_loop_avx2.cpp); call it only where has_avx2() and
 /// lanes::has_lanes<Law>.
 template <class Law>
-void wall_range_avx2(const Law& law, const WallLoop& a, const WallItem* items, int n,
+void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, int n,
                      WallResult* out);
 
 }  // namespace ft4dem::dem

@@ -180,8 +180,15 @@ int walls_match(const Law& law, const dem::WallConventions& wc, std::mt19937_64&
     it.wall_w = rng() % 2 ? Vec3{} : vec(20.0);
     hist[k].shear = vec(rng() % 2 ? 1e-7 : 1e-5);
   }
-  const dem::WallLoop a{x.data(), v.data(), w.data(), radius.data(), mass.data(), inertia.data(),
-                        wc, 1e-6};
+  dem::PairLoop a{};  // the wall law reads the particles' arrays, wc and dt
+  a.x = x.data();
+  a.v = v.data();
+  a.w = w.data();
+  a.radius = radius.data();
+  a.mass = mass.data();
+  a.inertia = inertia.data();
+  a.wc = wc;
+  a.dt = 1e-6;
   std::vector<Vec3> shear0(count);
   for (int k = 0; k < count; ++k) shear0[k] = hist[k].shear;
   std::vector<ContactHistory> hist_one = hist;
