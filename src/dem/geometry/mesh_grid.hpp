@@ -46,10 +46,12 @@ class MeshGrid {
   /// it that never drops a triangle the exact test would keep.
   bool may_touch(int t, const Probe& s) const {
     const Bounds& b = tri_bounds_[t];
-    if (s.lo.x > b.hi.x || s.lo.y > b.hi.y || s.lo.z > b.hi.z || s.hi.x < b.lo.x ||
-        s.hi.y < b.lo.y || s.hi.z < b.lo.z)
-      return false;
-    return !(std::fabs(dot(s.center, b.normal) - b.offset) > s.reach + b.slack);
+    // The six comparisons and the plane's in one test (| not ||: one branch, not seven, and
+    // whether a candidate passes is as good as random).
+    const bool apart = (s.lo.x > b.hi.x) | (s.lo.y > b.hi.y) | (s.lo.z > b.hi.z) |
+                       (s.hi.x < b.lo.x) | (s.hi.y < b.lo.y) | (s.hi.z < b.lo.z) |
+                       (std::fabs(dot(s.center, b.normal) - b.offset) > s.reach + b.slack);
+    return !apart;
   }
 
   double cell_size() const { return cell_; }
