@@ -5,8 +5,8 @@
 /// operations of the scalar code in the same order -- a `Real<W>` is a GCC vector of doubles,
 /// its arithmetic the element-wise one, its square root the correctly rounded one, a branch
 /// becomes a `select` of both results; no fused multiply-add (the AVX2 copy is built with
-/// -mno-fma) --
-/// so a lane's result is the scalar result bit for bit (tests/physics/lanes_test.cpp).
+/// -mno-fma) -- so a lane's result is the scalar result bit for bit
+/// (tests/physics/lanes_test.cpp).
 #include <cstdint>
 #include <type_traits>
 #include <utility>
