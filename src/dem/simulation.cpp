@@ -344,6 +344,7 @@ void Simulation::choose_law() {
 }
 
 void Simulation::initialize() {
+  ahead_.on = false;
   if (p_.size() == 0 && walls_.empty()) throw InputError("the simulation has no particles");
   if (!(dt_ > 0.0)) throw InputError("time step is not set (must be > 0 s)");
   // Every pair of materials that can touch needs an interaction.
@@ -606,7 +607,9 @@ void Simulation::rebuild() {
 
 void Simulation::step() {
   if (!initialized_) initialize();
-  integrate_first_half();
+  if (ahead_.on && ahead_.dt == dt_ && ahead_.x.size() == p_.size()) take_ahead();
+  else integrate_first_half();
+  ahead_.on = false;
   time_ += dt_;
   ++steps_;
   for (Wall& w : walls_)
@@ -628,6 +631,13 @@ void Simulation::control_walls() {
     LoadControl& c = walls_[k].control;
     if (c.active) c.update(-dot(wall_loads_[k].force, c.direction), dt_);
   }
+}
+
+void Simulation::take_ahead() {
+  std::swap(p_.x, ahead_.x);
+  std::swap(p_.v, ahead_.v);
+  std::swap(p_.w, ahead_.w);
+  max_disp2_ = ahead_.max_disp2;
 }
 
 void Simulation::integrate_first_half() {
@@ -713,7 +723,18 @@ void Simulation::compute_forces(bool kick) {
   const double h_i = one_kind ? h / uniform_.inertia : 0.0;
   const Vec3 weight = gravity_ * uniform_.mass;
   long bad = -1;
-#pragma omp parallel reduction(max : worst, bad) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  // With the second half kick, the next step's first half kick and drift too (into ahead_,
+  // which step() swaps in): the same operations on the same values as integrate_first_half().
+  if (kick) {
+    ahead_.x.resize(n);
+    ahead_.v.resize(n);
+    ahead_.w.resize(n);
+  }
+  Vec3* __restrict ahead_x = ahead_.x.data();
+  Vec3* __restrict ahead_v = ahead_.v.data();
+  Vec3* __restrict ahead_w = ahead_.w.data();
+  double max_d2 = 0.0;  // the next step's largest displacement since the last rebuild
+#pragma omp parallel reduction(max : worst, bad, max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
     const auto [p0, p1] = my_chunks(thread_pair_chunk_, nchunk);
     const int k0 = pair_begin_[std::size_t(p0) * FORCE_CHUNK];
@@ -771,13 +792,25 @@ void Simulation::compute_forces(bool kick) {
           p_.t[i] = t;
         }
         if (!kick) continue;
-        p_.v[i] += p_.f[i] * (one_kind ? h_m : h / p_.mass[i]);
-        p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
+        const double h_mi = one_kind ? h_m : h / p_.mass[i];
+        const double h_ii = one_kind ? h_i : h / p_.inertia[i];
+        const Vec3 v = p_.v[i] + p_.f[i] * h_mi;
+        const Vec3 w = p_.w[i] + p_.t[i] * h_ii;
+        const Vec3 x = p_.x[i];
+        p_.v[i] = v;
+        p_.w[i] = w;
         // One test of the sum: a NaN or an infinity in any component makes it non-finite (a
         // finite state overflows it only beyond ~1e307 m or m/s).
-        const Vec3 sum = p_.x[i] + p_.v[i] + p_.w[i];
+        const Vec3 sum = x + v + w;
         if (!std::isfinite(sum.x + sum.y + sum.z))
           bad = std::max(bad, static_cast<long>(n - i));  // max picks the lowest index
+        // The next step's first half kick and drift.
+        const Vec3 v_next = v + p_.f[i] * h_mi;
+        const Vec3 x_next = x + v_next * dt;
+        ahead_v[i] = v_next;
+        ahead_w[i] = w + p_.t[i] * h_ii;
+        ahead_x[i] = x_next;
+        max_d2 = std::max(max_d2, norm2(x_next - x_at_build_[i]));
       }
     }
   }
@@ -791,6 +824,11 @@ void Simulation::compute_forces(bool kick) {
   }
   if (worst > options_.max_overlap_fraction) diagnose_overlap(worst);
   if (bad >= 0) diagnose_particle(static_cast<int>(n - bad), "has a non-finite state (NaN)");
+  if (kick) {
+    ahead_.on = true;
+    ahead_.dt = dt;
+    ahead_.max_disp2 = max_d2;
+  }
 }
 
 void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double near_limit,
@@ -1039,6 +1077,7 @@ void Simulation::save_state(std::ostream& os) const {
 }
 
 void Simulation::load_state(std::istream& is) {
+  ahead_.on = false;
   get(is, time_);
   get(is, steps_);
   get(is, next_id_);

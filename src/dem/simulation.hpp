@@ -117,7 +117,10 @@ class Simulation {
 
   const Particles& particles() const { return p_; }
   /// Mutable access (e.g. to set velocities); call invalidate() after moving particles.
-  Particles& particles_mut() { return p_; }
+  Particles& particles_mut() {
+    ahead_.on = false;
+    return p_;
+  }
   void invalidate() { initialized_ = false; }
   const std::vector<Wall>& walls() const { return walls_; }
   /// Mutable access to a wall; call invalidate() after changing its geometry or motion.
@@ -172,6 +175,8 @@ class Simulation {
     return {p_.v[i], p_.w[i], p_.radius[i], p_.mass[i], p_.inertia[i], {}};
   }
   void integrate_first_half();
+  /// The first half kick and drift the last step computed ahead (ahead_), swapped in.
+  void take_ahead();
   void adapt_skin();
   double initial_skin() const;
   [[noreturn]] void diagnose_overlap(double worst);
@@ -213,6 +218,17 @@ class Simulation {
   std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
   std::vector<int> jref_begin_, jref_;     // pairs with second index j
   std::vector<Vec3> x_at_build_;
+  /// The next step's positions and velocities after its first half kick and drift, computed by
+  /// a step's last pass over the particles (the same operations as integrate_first_half(), one
+  /// pass and one parallel region a step fewer; BENCHMARKS.md, "The next step's half kick
+  /// ahead"). step() swaps them in when `on`: nothing changed the particles or the time step
+  /// since (initialize(), load_state() and particles_mut() turn it off).
+  struct Ahead {
+    bool on = false;
+    double dt = 0.0;         // s, the time step they were computed with
+    double max_disp2 = 0.0;  // m2, max_disp2_ of the next step
+    std::vector<Vec3> x, v, w;
+  } ahead_;
   /// Whether every particle has the same material, radius, mass and inertia, bit for bit (set
   /// at rebuilds: particles change only through initialize(), which rebuilds). The pair loop
   /// then takes their PairEffective, computed once by the same formulas, and reads no radius.
