@@ -844,7 +844,6 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
     double overlap;
   };
   thread_local std::vector<Found> found;
-  thread_local std::vector<WallSlot> old;
   thread_local std::vector<MeshContact> mesh_hits;
   found.clear();
   const Vec3 x = p_.x[i];
@@ -891,34 +890,47 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
   wall_slot_count_[i] = nfound;
   if (nfound == 0) return;
   // Match each contact to the nearest old contact with the same wall (history follows a
-  // contact from triangle to triangle of a mesh). The new slots are written in place; the old
-  // ones are read from a copy.
-  old.assign(slots, slots + nold);
+  // contact from triangle to triangle of a mesh). Every match is found first, from the old
+  // slots in place; then the new slots are written over them: a contact that keeps its slot's
+  // place (the usual case) copies nothing; where a history moves, the histories are copied
+  // before any is written (a copy of all the old slots cost 3% of BM_Ft4's time: BENCHMARKS.md,
+  // "The next step's half kick ahead").
+  int best_of[MAX_WALL_CONTACTS];
   bool taken[MAX_WALL_CONTACTS] = {};
   const double match2 = 0.25 * r * r;
-  const int material = p_.material[i];
   for (int a = 0; a < nfound; ++a) {
     const Found& fc = found[a];
     int best = -1;
     double best_d2 = match2;
     for (int s = 0; s < nold; ++s) {
-      if (taken[s] || old[s].wall != fc.wall) continue;
-      const double d2 = norm2(old[s].point - fc.point_body);
+      if (taken[s] || slots[s].wall != fc.wall) continue;
+      const double d2 = norm2(slots[s].point - fc.point_body);
       if (d2 < best_d2) {
         best_d2 = d2;
         best = s;
       }
     }
+    if (best >= 0) taken[best] = true;
+    best_of[a] = best;
+  }
+  bool moves = false;
+  for (int a = 0; a < nfound; ++a) moves |= best_of[a] >= 0 && best_of[a] != a;
+  if (moves) {
+    ContactHistory moved[MAX_WALL_CONTACTS];
+    for (int a = 0; a < nfound; ++a)
+      if (best_of[a] >= 0) moved[a] = slots[best_of[a]].history;
+    for (int a = 0; a < nfound; ++a) slots[a].history = moved[a];
+  } else {
+    for (int a = 0; a < nfound; ++a)
+      if (best_of[a] < 0) slots[a].history = {};
+  }
+  const int material = p_.material[i];
+  for (int a = 0; a < nfound; ++a) {
+    const Found& fc = found[a];
     WallSlot& ns = slots[a];
     ns.wall = fc.wall;
     ns.point = fc.point_body;
     ns.overlap = fc.overlap;
-    if (best >= 0) {
-      taken[best] = true;
-      ns.history = old[best].history;
-    } else {
-      ns.history = {};
-    }
     if (fc.overlap > near_limit * r) worst = std::max(worst, fc.overlap / r);
     const Wall& w = walls_[fc.wall];
     items.push_back({i, fc.wall, &ns.history, &pair_params(material, w.material), fc.normal,

@@ -113,6 +113,56 @@ TEST(PhysicsMesh, SharedVertexAndEdgesActAsOnePlane) {
               worst, roll_plane.back().x - vertex.x);
 }
 
+/// Runs a sphere rocking in a 90-degree trough along x (two faces, as a mesh of four triangles
+/// or as two planes) and returns its positions; `swaps` counts the steps at which the deeper
+/// face changed (the sign of y: the mesh finds its contacts deepest first).
+std::vector<Vec3> trough_run(bool mesh, int steps, int* swaps) {
+  const Material mat = soft();
+  const double r = 5e-3, g = 9.81, a = 0.08, b = 0.02;
+  Simulation sim = make_sim(0.1 * dem::rayleigh_time(r, mat), {0, 0, -g}, {}, 0.2);
+  const int ms = sim.add_material(mat);
+  sim.set_interaction(ms, ms, interaction(0.9, 0.3, 0.02));
+  if (mesh) {
+    dem::TriangleMesh m;
+    m.vertices = {{-a, 0, 0}, {a, 0, 0}, {a, -b, b}, {-a, -b, b}, {a, b, b}, {-a, b, b}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 5, 4}};
+    sim.add_wall(mesh_wall("trough", ms, std::move(m), 1e-2));
+  } else {
+    sim.add_wall(plane_wall("left", ms, {0, 0, 0}, {0, 1, 1}));
+    sim.add_wall(plane_wall("right", ms, {0, 0, 0}, {0, -1, 1}));
+  }
+  // Resting on both faces less 1 um, moving along the trough and across it.
+  sim.add_particle(ms, r, {-0.05, 0, r * std::sqrt(2.0) - 1e-6}, {0.3, 0.04, 0});
+  sim.prepare();
+  std::vector<Vec3> out;
+  *swaps = 0;
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    const Vec3 x = sim.particles().x[0];
+    if (!out.empty() && (x.y > 0) != (out.back().y > 0)) ++*swaps;
+    out.push_back(x);
+  }
+  return out;
+}
+
+// A sphere rocking in a trough of two mesh faces touches both; they are found deepest first, so
+// their order changes each time it rocks across the bottom line, and each contact's history
+// must follow its face to another slot (Simulation::find_wall_contacts). Its positions agree
+// with those in the same trough of two planes (whose contacts keep their order) to 1e-12 m.
+TEST(PhysicsMesh, HistoryFollowsEachFaceOfATroughWhenTheirOrderChanges) {
+  int swaps_mesh = 0, swaps_plane = 0;
+  const auto in_mesh = trough_run(true, 8000, &swaps_mesh);
+  const auto in_planes = trough_run(false, 8000, &swaps_plane);
+  double worst = 0;
+  for (std::size_t k = 0; k < in_mesh.size(); ++k)
+    worst = std::max(worst, norm(in_mesh[k] - in_planes[k]));
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GE(swaps_plane, 4) << "the deeper face must change several times";
+  EXPECT_GT(in_planes.back().x - in_planes.front().x, 0.01) << "it must slide along the trough";
+  std::printf("[measured] trough, mesh vs planes: largest position difference %.3g m over %d "
+              "changes of the deeper face\n", worst, swaps_plane);
+}
+
 // A square plate (two triangles, plane x = 0) moving at V = 0.5 m/s along +x hits a sphere at
 // rest: an elastic bounce off an infinite mass leaves the sphere at (1 + e) V; e = 1 and 0.5,
 // within 1% at dt = t_c/100.
