@@ -996,6 +996,7 @@ std::size_t Simulation::memory_bytes() const {
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
   s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(pair_torque_j_) +
        b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
+  s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
   s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_) + b(wall_any_);
