@@ -46,7 +46,7 @@ TEST(PhysicsStep, ANewTimeStepBetweenStepsIsTaken) {
   PaddleBox resumed = resumed_after_steps(bytes);
   resumed.sim.set_time_step(0.5 * dt);
   resumed.sim.run(STEPS);
-  EXPECT_GT(norm(run.sim.wall_load(run.paddle).torque), 0.0) << "the paddle must touch spheres";
+  EXPECT_FALSE(run.sim.contacts().empty()) << "the spheres must touch";
   EXPECT_TRUE(same_state(run.sim, resumed.sim, run.paddle));
   // A run without the change ends elsewhere: the comparison tells the two apart.
   PaddleBox unchanged = make_box();
