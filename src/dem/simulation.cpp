@@ -893,8 +893,8 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
   // contact from triangle to triangle of a mesh). Every match is found first, from the old
   // slots in place; then the new slots are written over them: a contact that keeps its slot's
   // place (the usual case) copies nothing; where a history moves, the histories are copied
-  // before any is written (a copy of all the old slots cost 3% of BM_Ft4's time: BENCHMARKS.md,
-  // "The next step's half kick ahead").
+  // before any is written (a copy of all the old slots, a memmove call per particle, cost
+  // ~1% of BM_Ft4's time: BENCHMARKS.md, "The next step's half kick ahead").
   int best_of[MAX_WALL_CONTACTS];
   bool taken[MAX_WALL_CONTACTS] = {};
   const double match2 = 0.25 * r * r;
