@@ -157,10 +157,11 @@ TEST(PhysicsMesh, HistoryFollowsEachFaceOfATroughWhenTheirOrderChanges) {
   for (std::size_t k = 0; k < in_mesh.size(); ++k)
     worst = std::max(worst, norm(in_mesh[k] - in_planes[k]));
   EXPECT_LT(worst, 1e-12);
-  EXPECT_GE(swaps_plane, 4) << "the deeper face must change several times";
+  EXPECT_GE(swaps_mesh, 4) << "the deeper face must change several times";
+  EXPECT_GE(swaps_plane, 4);
   EXPECT_GT(in_planes.back().x - in_planes.front().x, 0.01) << "it must slide along the trough";
   std::printf("[measured] trough, mesh vs planes: largest position difference %.3g m over %d "
-              "changes of the deeper face\n", worst, swaps_plane);
+              "changes of the deeper face\n", worst, swaps_mesh);
 }
 
 // A square plate (two triangles, plane x = 0) moving at V = 0.5 m/s along +x hits a sphere at

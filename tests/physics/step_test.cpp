@@ -22,14 +22,13 @@ PaddleBox make_box() {
 }
 
 /// The box after STEPS steps, its state saved and loaded into a fresh copy of the scene.
-PaddleBox resumed_after_steps(std::string& bytes) {
+PaddleBox resumed_after_steps() {
   PaddleBox first = make_box();
   first.sim.run(STEPS);
   std::stringstream state;
   first.sim.save_state(state);
-  bytes = state.str();
   PaddleBox resumed = make_box();
-  std::stringstream in(bytes);
+  std::stringstream in(state.str());
   resumed.sim.load_state(in);
   return resumed;
 }
@@ -42,8 +41,7 @@ TEST(PhysicsStep, ANewTimeStepBetweenStepsIsTaken) {
   const double dt = run.sim.time_step();
   run.sim.set_time_step(0.5 * dt);
   run.sim.run(STEPS);
-  std::string bytes;
-  PaddleBox resumed = resumed_after_steps(bytes);
+  PaddleBox resumed = resumed_after_steps();
   resumed.sim.set_time_step(0.5 * dt);
   resumed.sim.run(STEPS);
   EXPECT_FALSE(run.sim.contacts().empty()) << "the spheres must touch";
@@ -62,8 +60,7 @@ TEST(PhysicsStep, AVelocitySetBetweenStepsIsTaken) {
   run.sim.run(STEPS);
   push(run.sim);
   run.sim.run(STEPS);
-  std::string bytes;
-  PaddleBox resumed = resumed_after_steps(bytes);
+  PaddleBox resumed = resumed_after_steps();
   push(resumed.sim);
   resumed.sim.run(STEPS);
   EXPECT_TRUE(same_state(run.sim, resumed.sim, run.paddle));
