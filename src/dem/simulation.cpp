@@ -640,6 +640,10 @@ void Simulation::take_ahead() {
   max_disp2_ = ahead_.max_disp2;
 }
 
+// The first half kick and drift where no step computed them ahead (the first step, or after a
+// change). compute_forces() computes the same ahead, operation for operation; a difference
+// between the two would show in the resume tests (a resumed run takes this path at its first
+// step, the uninterrupted one the ahead path).
 void Simulation::integrate_first_half() {
   const std::size_t n = p_.size();
   const int nchunk = chunk_count(n);
