@@ -37,6 +37,8 @@
 #include <memory>
 #include <unistd.h>
 
+#include <omp.h>
+
 #include "core/rng.hpp"
 #include "dem/geometry/mesh_grid.hpp"
 #include "dem/geometry/stl.hpp"
@@ -500,8 +502,38 @@ void BM_Ft4(benchmark::State& state) {
                  (kind == 0 ? " coarse" : " reference-stl"));
 }
 
+// The neighbour search of a rebuild (CellGrid::build and pairs, as Simulation::rebuild calls
+// them) on the default deck's settled bed with its skin: microseconds a search, 1 and 2 threads.
+void BM_PairSearch(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const Simulation& sim = *ft4_deck(0).bed[1];
+  const dem::Particles& p = sim.particles();
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  dem::CellGrid grid;
+  std::vector<dem::Pair> pairs;
+  for (auto _ : state) {
+    grid.build(sim.options().domain_lo, sim.options().domain_hi, 2.0 * r_max + sim.skin(), p.x);
+    grid.pairs(p.x, p.radius, sim.skin(), pairs);
+    benchmark::DoNotOptimize(pairs.data());
+  }
+  omp_set_num_threads(before);
+  state.counters["particles"] = static_cast<double>(p.size());
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+  state.counters["skin_m"] = sim.skin();
+}
+
 }  // namespace
 
+BENCHMARK(BM_PairSearch)
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.5);
 BENCHMARK(BM_BoxBed)
     ->ArgNames({"n", "threads"})
     ->ArgsProduct({{500, 1000, 2000, 16000, 128000}, {1, 2}})

@@ -93,6 +93,7 @@ class Simulation {
   double time() const { return time_; }
   long step_count() const { return steps_; }
   double skin() const { return skin_; }
+  const SimulationOptions& options() const { return options_; }
   /// Every particle of one material, radius, mass and inertia (the pair loop's uniform path).
   bool uniform_bed() const { return uniform_.on; }
   long neighbor_builds() const { return builds_; }

@@ -60,15 +60,18 @@ void CellGrid::pairs(const std::vector<Vec3>& x, const std::vector<double>& radi
   std::vector<std::vector<Pair>> chunk_pairs(nchunk);
 #pragma omp parallel for schedule(dynamic, 1) if (nchunk > 1)
   for (int ch = 0; ch < nchunk; ++ch) {
-    std::vector<Pair>& local = chunk_pairs[ch];
-    std::vector<Pair> row;
+    // Filled here and moved into place at the end: the vectors of chunk_pairs share cache
+    // lines, and a thread growing one would stall the other's.
+    std::vector<Pair> local;
+    local.reserve(static_cast<std::size_t>(CHUNK) * 16);
     for (int i = ch * CHUNK; i < std::min(n, (ch + 1) * CHUNK); ++i) {
-      row.clear();
       const int c = particle_cell_[i];
       const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
       // The three cells of a row along x are consecutive, and so are their particles in
       // cell_items_: one run of them per row, nine rows.
       const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+      int run_begin[9], run_end[9], runs = 0;
+      std::size_t candidates = 0;
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= nz_) continue;
@@ -76,18 +79,32 @@ void CellGrid::pairs(const std::vector<Vec3>& x, const std::vector<double>& radi
           const int y = cy + dy;
           if (y < 0 || y >= ny_) continue;
           const int row0 = (z * ny_ + y) * nx_;
-          const int end = cell_start_[row0 + x_hi + 1];
-          for (int k = cell_start_[row0 + x_lo]; k < end; ++k) {
-            const int j = cell_items_[k];
-            if (j <= i) continue;
-            const double cut = radius[i] + radius[j] + skin;
-            if (norm2(x[i] - x[j]) < cut * cut) row.push_back({i, j});
-          }
+          run_begin[runs] = cell_start_[row0 + x_lo];
+          run_end[runs] = cell_start_[row0 + x_hi + 1];
+          candidates += static_cast<std::size_t>(run_end[runs] - run_begin[runs]);
+          ++runs;
         }
       }
-      std::sort(row.begin(), row.end());
-      local.insert(local.end(), row.begin(), row.end());
+      // Every candidate is written and counted only where it pairs: no branch on the tests
+      // (whether j > i and within reach follows no pattern a branch predictor learns;
+      // BENCHMARKS.md, "The neighbour search without branches").
+      const std::size_t first = local.size();
+      local.resize(first + candidates);
+      Pair* row = local.data() + first;
+      std::size_t found = 0;
+      const Vec3 xi = x[i];
+      const double ri = radius[i];
+      for (int r = 0; r < runs; ++r)
+        for (int k = run_begin[r]; k < run_end[r]; ++k) {
+          const int j = cell_items_[k];
+          const double cut = ri + radius[j] + skin;
+          row[found] = {i, j};
+          found += (j > i) & (norm2(xi - x[j]) < cut * cut);
+        }
+      std::sort(row, row + found);
+      local.resize(first + found);
     }
+    chunk_pairs[ch] = std::move(local);
   }
   out.clear();
   std::size_t total = 0;
