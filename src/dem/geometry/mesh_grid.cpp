@@ -110,6 +110,19 @@ void MeshGrid::candidates(const Vec3& center, double radius, std::vector<int>& o
   const std::array<int, 3> b = cell_of(qhi);
   const std::size_t first = out.size();
   const double r2 = radius * radius;
+  std::size_t listed = 0;
+  for (int k = a[2]; k <= b[2]; ++k)
+    for (int j = a[1]; j <= b[1]; ++j)
+      for (int i = a[0]; i <= b[0]; ++i) {
+        const std::size_t c = index(i, j, k);
+        listed += static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]);
+      }
+  // Every listed triangle is written and counted only where it is reported: no branch on the
+  // tests, whose outcome is as good as random (BENCHMARKS.md, "The neighbour search without
+  // branches").
+  out.resize(first + listed);
+  int* found = out.data() + first;
+  std::size_t count = 0;
   for (int k = a[2]; k <= b[2]; ++k)
     for (int j = a[1]; j <= b[1]; ++j)
       for (int i = a[0]; i <= b[0]; ++i) {
@@ -120,17 +133,22 @@ void MeshGrid::candidates(const Vec3& center, double radius, std::vector<int>& o
           // A triangle listed in several visited cells is reported only from the first of
           // them (the low corner of the overlap of its cell box and the query's): no duplicates,
           // no per-query scratch memory.
-          if (i != std::max(a[0], tl[0]) || j != std::max(a[1], tl[1]) || k != std::max(a[2], tl[2]))
-            continue;
+          const bool here = (i == std::max(a[0], tl[0])) & (j == std::max(a[1], tl[1])) &
+                            (k == std::max(a[2], tl[2]));
+          // The squared distance from the centre to the triangle's box: per axis the distance
+          // below its low or above its high side, +0 inside (the terms of a sum from +0: the
+          // same value as adding only the nonzero ones).
           double d2 = 0.0;
           for (int d = 0; d < 3; ++d) {
             const double v = center[d];
-            if (v < tri_lo_[t][d]) d2 += (tri_lo_[t][d] - v) * (tri_lo_[t][d] - v);
-            else if (v > tri_hi_[t][d]) d2 += (v - tri_hi_[t][d]) * (v - tri_hi_[t][d]);
+            const double e = std::max({tri_lo_[t][d] - v, v - tri_hi_[t][d], 0.0});
+            d2 += e * e;
           }
-          if (d2 <= r2) out.push_back(t);
+          found[count] = t;
+          count += here & (d2 <= r2);
         }
       }
+  out.resize(first + count);
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 
@@ -143,7 +161,8 @@ void MeshGrid::candidates_within(const TriangleMesh& mesh, const Vec3& center, d
   for (std::size_t n = first; n < out.size(); ++n) {
     const int t = out[n];
     const Vec3 q = closest_point_on_triangle(center, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
-    if (norm2(center - q) <= r2) out[kept++] = t;
+    out[kept] = t;
+    kept += norm2(center - q) <= r2;
   }
   out.resize(kept);
 }
