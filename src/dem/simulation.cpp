@@ -9,6 +9,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 #include <variant>
 
 #include "core/error.hpp"
@@ -113,10 +114,31 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 // ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
 // over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
 // the law). The two loops are split separately: they need not cost alike per chunk.
+// The two estimated costs of chunk ch, of the pair loop and of the per-particle loop.
+std::pair<double, double> Simulation::chunk_cost(int ch) const {
+  const std::size_t n = p_.size();
+  const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
+  double cp = 0.0, cq = 0.0;
+  for (std::size_t i = b; i < e; ++i) {
+    for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
+      const int j = pairs_[k].j;
+      const double reach = p_.radius[i] + p_.radius[j];
+      cp += norm2(p_.x[i] - p_.x[j]) < reach * reach ? 430.0 : 25.0;
+    }
+    cq += 110.0 + 15.0 * (pair_begin_[i + 1] - pair_begin_[i] + jref_begin_[i + 1] -
+                          jref_begin_[i]);
+    if (wall_any_[i] || wall_slot_count_[i] > 0) {
+      int candidates = 0;
+      for (std::size_t k = 0; k < walls_.size(); ++k)
+        if (walls_[k].type == WallType::mesh)
+          candidates += mesh_cand_begin_[k][i + 1] - mesh_cand_begin_[k][i];
+      cq += 200.0 + 70.0 * candidates + 600.0 * wall_slot_count_[i];
+    }
+  }
+  return {cp, cq};
+}
+
 void Simulation::partition_chunks() {
-  const std::vector<int> present = std::move(thread_chunk_);  // the costs are summed by it
-  thread_chunk_.clear();
-  thread_pair_chunk_.clear();
   const std::size_t n = p_.size();
   // Only with lists built for these particles (choose_threads() may run before a rebuild):
   // without a split the loops split the chunks evenly.
@@ -125,36 +147,26 @@ void Simulation::partition_chunks() {
                mesh_cand_begin_.size() == walls_.size();
   for (std::size_t k = 0; k < walls_.size() && built; ++k)
     built = walls_[k].type != WallType::mesh || mesh_cand_begin_[k].size() == n + 1;
-  if (threads_ <= 1 || !built) return;
+  if (threads_ <= 1 || !built) {
+    thread_chunk_.clear();
+    thread_pair_chunk_.clear();
+    return;
+  }
   const int nchunk = chunk_count(n);
   std::vector<double> pair_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
   std::vector<double> particle_cost(static_cast<std::size_t>(nchunk) + 1, 0.0);
   // Each chunk's cost, by the threads' present runs of chunks (their particles' data is in their
-  // cores' caches), then summed in order.
+  // cores' caches).
 #pragma omp parallel if (nchunk >= PARALLEL_MIN_CHUNKS)
-  for (auto [ch, c1] = my_chunks(present, nchunk); ch < c1; ++ch) {
-    const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
-    double cp = 0.0, cq = 0.0;
-    for (std::size_t i = b; i < e; ++i) {
-      for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
-        const int j = pairs_[k].j;
-        const double reach = p_.radius[i] + p_.radius[j];
-        cp += norm2(p_.x[i] - p_.x[j]) < reach * reach ? 430.0 : 25.0;
-      }
-      cq += 110.0 + 15.0 * (pair_begin_[i + 1] - pair_begin_[i] + jref_begin_[i + 1] -
-                            jref_begin_[i]);
-      if (wall_any_[i] || wall_slot_count_[i] > 0) {
-        int candidates = 0;
-        for (std::size_t k = 0; k < walls_.size(); ++k)
-          if (walls_[k].type == WallType::mesh)
-            candidates += mesh_cand_begin_[k][i + 1] - mesh_cand_begin_[k][i];
-        cq += 200.0 + 70.0 * candidates + 600.0 * wall_slot_count_[i];
-      }
-    }
-    pair_cost[ch + 1] = cp;
-    particle_cost[ch + 1] = cq;
-  }
-  for (int ch = 0; ch < nchunk; ++ch) {
+  for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch)
+    std::tie(pair_cost[ch + 1], particle_cost[ch + 1]) = chunk_cost(ch);
+  split_by_costs(pair_cost, particle_cost);
+}
+
+void Simulation::split_by_costs(std::vector<double>& pair_cost,
+                                std::vector<double>& particle_cost) {
+  const int nchunk = static_cast<int>(pair_cost.size()) - 1;
+  for (int ch = 0; ch < nchunk; ++ch) {  // cumulative, summed in order
     pair_cost[ch + 1] += pair_cost[ch];
     particle_cost[ch + 1] += particle_cost[ch];
   }
@@ -458,15 +470,10 @@ void Simulation::find_uniform() {
               effective_with<Partner::particle>(b, b)};
 }
 
-void Simulation::rebuild() {
+// A rebuild's new pair list taken: the history of every pair in both lists carried over, the
+// per-pair arrays sized, the CSR of the pairs by i and by j.
+void Simulation::adopt_pairs(std::vector<Pair>& pairs) {
   const std::size_t n = p_.size();
-  double r_max = 0.0;
-  for (double r : p_.radius) r_max = std::max(r_max, r);
-  const long outside =
-      grid_.build(options_.domain_lo, options_.domain_hi, 2.0 * r_max + skin_, p_.x);
-  if (outside >= 0) diagnose_particle(static_cast<int>(outside), "left the simulation domain");
-  std::vector<Pair> pairs;
-  grid_.pairs(p_.x, p_.radius, skin_, pairs);
   // Carry history over: both lists are sorted by (i, j).
   std::vector<ContactHistory> hist(pairs.size());
   for (std::size_t a = 0, b = 0; a < pairs.size() && b < pairs_.size();) {
@@ -498,41 +505,72 @@ void Simulation::rebuild() {
     std::vector<int> fill(jref_begin_.begin(), jref_begin_.end() - 1);
     for (std::size_t k = 0; k < np; ++k) jref_[fill[pairs_[k].j]++] = static_cast<int>(k);
   }
-  // Mesh candidates, found in each mesh's own frame.
+}
+
+void Simulation::rebuild() {
+  const std::size_t n = p_.size();
+  double r_max = 0.0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  const long outside =
+      grid_.build(options_.domain_lo, options_.domain_hi, 2.0 * r_max + skin_, p_.x);
+  if (outside >= 0) diagnose_particle(static_cast<int>(outside), "left the simulation domain");
+  std::vector<Pair> pairs;
+  grid_.pairs(p_.x, p_.radius, skin_, pairs);
+  // Then two independent parts in one region: the pair list taken with its history and the
+  // per-pair arrays (serial, one thread: `single nowait`), and each mesh's candidates by chunks
+  // of particles (the other threads start on them at once, the first joins when done:
+  // BENCHMARKS.md, "A rebuild's two parts side by side").
   mesh_cand_begin_.assign(walls_.size(), {});
   mesh_cand_.assign(walls_.size(), {});
   wall_origin_at_build_.resize(walls_.size());
   wall_angle_at_build_.resize(walls_.size());
+  const int nchunk_mesh = static_cast<int>((n + CHUNK - 1) / CHUNK);
+  std::vector<std::vector<std::vector<int>>> counts(walls_.size()), items(walls_.size());
+  bool any_mesh = false;
   for (std::size_t k = 0; k < walls_.size(); ++k) {
-    const Wall& w = walls_[k];
-    wall_origin_at_build_[k] = w.origin;
-    wall_angle_at_build_[k] = w.angle;
-    if (w.type != WallType::mesh) continue;
-    Vec3 lo, hi;
-    w.mesh.bounds(lo, hi);
-    const int nchunk = static_cast<int>((n + CHUNK - 1) / CHUNK);
-    std::vector<std::vector<int>> counts(nchunk), items(nchunk);
-#pragma omp parallel for schedule(dynamic, 1) if (nchunk > 1)
-    for (int ch = 0; ch < nchunk; ++ch) {
-      std::vector<int> cand;
-      for (std::size_t i = ch * CHUNK; i < std::min(n, std::size_t(ch + 1) * CHUNK); ++i) {
-        const Vec3 pb = w.to_body(p_.x[i]);
-        const double reach = p_.radius[i] + skin_;
-        cand.clear();
-        if (pb.x > lo.x - reach && pb.y > lo.y - reach && pb.z > lo.z - reach &&
-            pb.x < hi.x + reach && pb.y < hi.y + reach && pb.z < hi.z + reach)
-          w.grid.candidates_within(w.mesh, pb, reach, cand);
-        counts[ch].push_back(static_cast<int>(cand.size()));
-        items[ch].insert(items[ch].end(), cand.begin(), cand.end());
+    wall_origin_at_build_[k] = walls_[k].origin;
+    wall_angle_at_build_[k] = walls_[k].angle;
+    if (walls_[k].type != WallType::mesh) continue;
+    any_mesh = true;
+    counts[k].resize(static_cast<std::size_t>(nchunk_mesh));
+    items[k].resize(static_cast<std::size_t>(nchunk_mesh));
+  }
+#pragma omp parallel if (any_mesh && nchunk_mesh > 1)
+  {
+#pragma omp single nowait
+    adopt_pairs(pairs);
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      const Wall& w = walls_[k];
+      if (w.type != WallType::mesh) continue;
+      Vec3 lo, hi;
+      w.mesh.bounds(lo, hi);
+#pragma omp for schedule(dynamic, 1) nowait
+      for (int ch = 0; ch < nchunk_mesh; ++ch) {
+        std::vector<int> count, item;  // moved into place at the end (as in CellGrid::pairs)
+        count.reserve(CHUNK);
+        for (std::size_t i = ch * CHUNK; i < std::min(n, std::size_t(ch + 1) * CHUNK); ++i) {
+          const Vec3 pb = w.to_body(p_.x[i]);
+          const double reach = p_.radius[i] + skin_;
+          const std::size_t before = item.size();
+          if (pb.x > lo.x - reach && pb.y > lo.y - reach && pb.z > lo.z - reach &&
+              pb.x < hi.x + reach && pb.y < hi.y + reach && pb.z < hi.z + reach)
+            w.grid.candidates_within(w.mesh, pb, reach, item);
+          count.push_back(static_cast<int>(item.size() - before));
+        }
+        counts[k][ch] = std::move(count);
+        items[k][ch] = std::move(item);
       }
     }
+  }
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    if (walls_[k].type != WallType::mesh) continue;
     auto& begin = mesh_cand_begin_[k];
     auto& cands = mesh_cand_[k];
     begin.assign(1, 0);
     begin.reserve(n + 1);
-    for (int ch = 0; ch < nchunk; ++ch) {
-      for (int c : counts[ch]) begin.push_back(begin.back() + c);
-      cands.insert(cands.end(), items[ch].begin(), items[ch].end());
+    for (int ch = 0; ch < nchunk_mesh; ++ch) {
+      for (int c : counts[k][ch]) begin.push_back(begin.back() + c);
+      cands.insert(cands.end(), items[k][ch].begin(), items[k][ch].end());
     }
   }
   // Per particle, by the threads' runs of chunks of the step's loops: at two threads a particle's
@@ -545,10 +583,15 @@ void Simulation::rebuild() {
   //    past the mask's 32 bits, or a mesh candidate. The force loop calls find_wall_contacts()
   //    only for these and for particles still holding a wall contact.
   //  - Its position now, for needs_rebuild().
+  //  - With more than one thread, the chunk's estimated costs, for the next split of the chunks
+  //    (partition_chunks() by its own pass otherwise).
   wall_near_.assign(n, 0u);
   wall_any_.assign(n, 0);
   x_at_build_.resize(n);
   const int nchunk = chunk_count(n);
+  const bool costs = threads_ > 1;
+  std::vector<double> pair_cost(costs ? static_cast<std::size_t>(nchunk) + 1 : 0, 0.0);
+  std::vector<double> particle_cost(pair_cost.size(), 0.0);
 #pragma omp parallel if (nchunk >= PARALLEL_MIN_CHUNKS)
   for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
     const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
@@ -589,10 +632,16 @@ void Simulation::rebuild() {
       wall_any_[i] = any;
       x_at_build_[i] = p_.x[i];
     }
+    if (costs) std::tie(pair_cost[ch + 1], particle_cost[ch + 1]) = chunk_cost(ch);
   }
   steps_at_build_ = steps_;
   ++builds_;
-  partition_chunks();
+  if (costs) {
+    split_by_costs(pair_cost, particle_cost);
+  } else {
+    thread_chunk_.clear();
+    thread_pair_chunk_.clear();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

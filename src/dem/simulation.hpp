@@ -257,6 +257,10 @@ class Simulation {
   // rebuilds and when the thread count changes; results do not depend on them.
   std::vector<int> thread_chunk_, thread_pair_chunk_;
   void partition_chunks();
+  void adopt_pairs(std::vector<Pair>& pairs);
+  std::pair<double, double> chunk_cost(int ch) const;
+  /// Sets the splits from the chunks' costs (chunk ch's at [ch + 1]; made cumulative here).
+  void split_by_costs(std::vector<double>& pair_cost, std::vector<double>& particle_cost);
   /// This thread's chunks in a step loop's parallel region (all of them when it runs alone).
   std::pair<int, int> my_chunks(const std::vector<int>& split, int nchunk) const;
 };
