@@ -113,8 +113,8 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 // half kick: a particle ~110, ~15 per pair it gathers (as i or j), and when it may touch a wall
 // ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
 // over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
-// the law). The two loops are split separately: they need not cost alike per chunk.
-// The two estimated costs of chunk ch, of the pair loop and of the per-particle loop.
+// the law). The two loops are split separately: they need not cost alike per chunk. Returns
+// chunk ch's two costs, of the pair loop and of the per-particle loop.
 std::pair<double, double> Simulation::chunk_cost(int ch) const {
   const std::size_t n = p_.size();
   const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
@@ -138,6 +138,8 @@ std::pair<double, double> Simulation::chunk_cost(int ch) const {
   return {cp, cq};
 }
 
+// The splits by a pass of their own over the chunks' costs (a change of the thread count; a
+// rebuild sums the costs in its wall masks' pass and calls split_by_costs()).
 void Simulation::partition_chunks() {
   const std::size_t n = p_.size();
   // Only with lists built for these particles (choose_threads() may run before a rebuild):
@@ -583,8 +585,8 @@ void Simulation::rebuild() {
   //    past the mask's 32 bits, or a mesh candidate. The force loop calls find_wall_contacts()
   //    only for these and for particles still holding a wall contact.
   //  - Its position now, for needs_rebuild().
-  //  - With more than one thread, the chunk's estimated costs, for the next split of the chunks
-  //    (partition_chunks() by its own pass otherwise).
+  //  - With more than one thread, the chunk's estimated costs, for the split of the chunks
+  //    until the next rebuild (in this pass: one parallel region a rebuild fewer).
   wall_near_.assign(n, 0u);
   wall_any_.assign(n, 0);
   x_at_build_.resize(n);

@@ -164,6 +164,8 @@ class Simulation {
   void control_walls();
   bool needs_rebuild() const;
   void rebuild();
+  /// A rebuild's new pair list (moved from): histories carried over, per-pair arrays, CSRs.
+  void adopt_pairs(std::vector<Pair>& pairs);
   /// Forces at the current state; with `kick`, also the second half kick of the step.
   template <class Law>
   void compute_forces(bool kick);
@@ -257,7 +259,6 @@ class Simulation {
   // rebuilds and when the thread count changes; results do not depend on them.
   std::vector<int> thread_chunk_, thread_pair_chunk_;
   void partition_chunks();
-  void adopt_pairs(std::vector<Pair>& pairs);
   std::pair<double, double> chunk_cost(int ch) const;
   /// Sets the splits from the chunks' costs (chunk ch's at [ch + 1]; made cumulative here).
   void split_by_costs(std::vector<double>& pair_cost, std::vector<double>& particle_cost);
