@@ -1,10 +1,12 @@
 #pragma once
 /// Phase 1 of the force computation (Simulation::compute_forces): every particle pair of a run
-/// of the sorted pair list once, its force, torques and normal and tangential force stored per
-/// pair. With W > 1 and a law that has a lane form (contact/pair_lanes.hpp) the touching pairs
-/// are taken W at a time, each group's law in lanes; the last, incomplete group and every pair
-/// with W = 1 one at a time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in
-/// pair_loop_avx2.cpp for processors with AVX2 (pair_range_avx2).
+/// of the sorted pair list once, its normal and tangential force stored per pair, and its force
+/// and torques either stored per pair (for the per-particle loop to gather) or, on one thread,
+/// added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
+/// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
+/// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
+/// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp
+/// for processors with AVX2 (pair_range_avx2).
 #include <algorithm>
 #include <cmath>
 
@@ -43,6 +45,14 @@ struct PairLoop {
   WallConventions wc;
   double dt;
   double near_limit;  ///< overlaps / smaller radius beyond it are passed to `worst`
+  /// Where set (one thread takes every pair, in order), each touching pair's force and torques
+  /// are added to its particles' sums here -- i's += F, T_i; j's -= F, += T_j -- instead of
+  /// stored per pair (`force`, `torque_i`, `torque_j` are then not written): the additions the
+  /// per-particle loop makes when it gathers, in the same order (a particle's pairs as j, then
+  /// as i, each in pair order), so the same bits. A pair that does not touch adds nothing; the
+  /// gather adds its +0.0, which changes no sum that starts from +0.0 (Simulation::set_gravity).
+  Vec3* __restrict sum_f = nullptr;
+  Vec3* __restrict sum_t = nullptr;
 };
 
 /// The pairs [k_begin, k_end); `worst` = the largest overlap / smaller radius beyond near_limit.
@@ -64,12 +74,28 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
   auto params_of = [&](int i, int j) -> const PairParams& {
     return Uniform ? *uniform_params : a.params[a.material[i] * a.nmat + a.material[j]];
   };
+  Vec3* __restrict sum_f = a.sum_f;
+  Vec3* __restrict sum_t = a.sum_t;
   auto gone = [&](int k) {  // a pair that does not touch: no force, its history reset
     history[k] = {};
-    force[k] = {};
-    torque_i[k] = {};
-    torque_j[k] = {};
+    if (!sum_f) {
+      force[k] = {};
+      torque_i[k] = {};
+      torque_j[k] = {};
+    }
     fn[k] = ft2[k] = 0.0;
+  };
+  auto put = [&](int k, int i, int j, const Vec3& f, const Vec3& t_i, const Vec3& t_j) {
+    if (sum_f) {
+      sum_f[i] += f;
+      sum_t[i] += t_i;
+      sum_f[j] -= f;
+      sum_t[j] += t_j;
+    } else {
+      force[k] = f;
+      torque_i[k] = t_i;
+      torque_j[k] = t_j;
+    }
   };
   auto one = [&](int k) {  // a touching pair, alone
     const int i = pairs[k].i, j = pairs[k].j;
@@ -91,9 +117,8 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
       cp = make_contact_with<Partner::particle>(d / dist, overlap, x[i], bi, bj, a.wc, a.dt);
     }
     const ContactOutput out = law.apply(params_of(i, j), cp.state, history[k]);
-    force[k] = out.force;
-    torque_i[k] = cross(cp.arm_i, out.force) + out.torque;
-    torque_j[k] = cross(cp.arm_j, -out.force) - out.torque;
+    put(k, i, j, out.force, cross(cp.arm_i, out.force) + out.torque,
+        cross(cp.arm_j, -out.force) - out.torque);
     fn[k] = out.f_normal;
     ft2[k] = out.f_tangential2;
   };
@@ -160,9 +185,7 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
       for (int l = 0; l < W; ++l) {
         const int k = group[l];
         history[k].shear = shear.lane(l);
-        force[k] = out.force.lane(l);
-        torque_i[k] = t_i.lane(l);
-        torque_j[k] = t_j.lane(l);
+        put(k, gi[l], gj[l], out.force.lane(l), t_i.lane(l), t_j.lane(l));
         fn[k] = out.f_normal[l];
         ft2[k] = out.f_tangential2[l];
       }

@@ -733,7 +733,10 @@ void Simulation::compute_forces(bool kick) {
   double worst = 0.0;
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
 
-  // 1. Particle pairs: each pair once, results stored per pair; by chunks of their particle i.
+  // 1. Particle pairs: each pair once, by chunks of their particle i; its force and torques
+  //    stored per pair, or on one thread added to the particles' sums at once (PairLoop::sum_f:
+  //    the same additions in the same order as the gather below, no per-pair store and read;
+  //    BENCHMARKS.md, "A pair's results added in place on one thread").
   //    A bed of one kind of sphere (uniform_) takes its radius and PairEffective once: the same
   //    bits as per pair, four divisions and the partners' radius, mass and inertia fewer.
   //    The touching pairs are taken two or four at a time where the law allows (pair_loop.hpp).
@@ -746,6 +749,16 @@ void Simulation::compute_forces(bool kick) {
                 uniform_.eff,       wc,                   dt,
                 near_limit};
   const int width = pair_width_;
+  const bool in_place = threads_ <= 1 || nchunk < PARALLEL_MIN_CHUNKS;  // one thread
+  if (in_place) {
+    const Vec3 weight = gravity_ * uniform_.mass;
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.f[i] = uniform_.on ? weight : gravity_ * p_.mass[i];
+      p_.t[i] = {};
+    }
+    loop.sum_f = p_.f.data();
+    loop.sum_t = p_.t.data();
+  }
   auto pair_loop = [&]<bool Uniform>(int k0, int k1, double& worst_here) {
     if constexpr (lanes::has_lanes<Law>) {
       if (width == 4) return pair_range_avx2<Law, Uniform>(law, loop, k0, k1, worst_here);
@@ -754,10 +767,11 @@ void Simulation::compute_forces(bool kick) {
     pair_range<1, Law, Uniform>(law, loop, k0, k1, worst_here);
   };
 
-  // 2. Per chunk of particles: gather each particle's pairs and gravity, and find its wall and
-  //    mesh contacts (matched to their history); then the law of the chunk's wall contacts,
-  //    four at a time where the law has a lane form (wall_loop.hpp); then each particle's wall
-  //    forces summed in order and (when stepping) its second half kick.
+  // 2. Per chunk of particles: gather each particle's gravity and pairs (as j, then as i, in
+  //    pair order: the order of the pair list, as the in-place sums of one thread take them),
+  //    and find its wall and mesh contacts (matched to their history); then the law of the
+  //    chunk's wall contacts, four at a time where the law has a lane form (wall_loop.hpp); then
+  //    each particle's wall forces summed in order and (when stepping) its second half kick.
   //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
   //    sums do not depend on the thread count or on which thread took which chunk.
   //    Both loops run in one parallel region, a barrier between them (one fork and join fewer
@@ -806,19 +820,21 @@ void Simulation::compute_forces(bool kick) {
       const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
       items.clear();
       for (std::size_t i = begin; i < end; ++i) {
-        Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
-        Vec3 t{};
-        for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
-          f += pair_force_[k];
-          t += pair_torque_i_[k];
+        if (!in_place) {
+          Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
+          Vec3 t{};
+          for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {  // pairs (h, i), h < i
+            const int k = jref_[r];
+            f -= pair_force_[k];
+            t += pair_torque_j_[k];
+          }
+          for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {  // pairs (i, j), j > i
+            f += pair_force_[k];
+            t += pair_torque_i_[k];
+          }
+          p_.f[i] = f;
+          p_.t[i] = t;
         }
-        for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {
-          const int k = jref_[r];
-          f -= pair_force_[k];
-          t += pair_torque_j_[k];
-        }
-        p_.f[i] = f;
-        p_.t[i] = t;
         // Most particles of a bed are near no wall and hold no wall contact: no call for them.
         if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
           find_wall_contacts(static_cast<int>(i), items, near_limit, worst);

@@ -85,7 +85,9 @@ class Simulation {
   /// Keeps particles with keep[index] true; contact history of the kept ones is preserved.
   void remove_particles(const std::vector<bool>& keep);
 
-  void set_gravity(const Vec3& g) { gravity_ = g; }
+  /// The gravitational acceleration, m/s^2; a -0.0 component is taken as +0.0 (g + 0.0), so that
+  /// every particle's force sum starts from +0.0 where it is zero (PairLoop::sum_f).
+  void set_gravity(const Vec3& g) { gravity_ = g + Vec3{}; }
   void set_time_step(double dt) { dt_ = dt; }
   /// fraction * Rayleigh time of the smallest sphere (Eq. 6).
   double rayleigh_time_step(double fraction) const;

@@ -17,6 +17,7 @@ namespace {
 struct Snapshot {
   std::vector<Vec3> x, v, w;
   Vec3 load_f, load_t;
+  std::vector<Vec3> f, t;  // the particles' last forces and torques (jammed() only)
 };
 
 Snapshot settle(int threads) {
@@ -28,7 +29,7 @@ Snapshot settle(int threads) {
   EXPECT_EQ(b.placed, 5000);
   b.sim.run(150);
   return {b.sim.particles().x, b.sim.particles().v, b.sim.particles().w,
-          b.sim.wall_load(b.paddle).force, b.sim.wall_load(b.paddle).torque};
+          b.sim.wall_load(b.paddle).force, b.sim.wall_load(b.paddle).torque, {}, {}};
 }
 
 bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -54,6 +55,59 @@ TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
   }
   omp_set_num_threads(saved);
   EXPECT_GT(norm(one.load_t), 0.0) << "the paddle must touch spheres";
+}
+
+// A jammed lattice (spacing 1.96 mm, radii 1.01-1.04 mm, jittered by 20 um): every sphere
+// presses on its neighbours from the first step, so each particle's force and torque are sums
+// of some six pair results, about half as the pair's i and half as its j, in an order that
+// changes their bits. One thread adds each pair's results to its particles in place, in pair
+// order; two and three threads store them per pair and gather them afterwards in that order
+// (PairLoop::sum_f): the same bits. (The settling box above has few contacts in its 150 steps:
+// it passes with the gather's order reversed; this one fails.)
+Snapshot jammed(int threads, Vec3 gravity) {
+  SimulationOptions opt;
+  opt.threads = threads;
+  Simulation sim = make_sim(2e-7, gravity, opt, 0.05);
+  const int m = sim.add_material(soft());
+  sim.set_interaction(m, m, interaction(0.5, 0.5, 0.1, "cdt", 1e4));
+  sim.add_wall(plane_wall("floor", m, {0, 0, 0}, {0, 0, 1}));
+  Rng rng(7);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 9; ++i)
+        sim.add_particle(m, rng.uniform(1.01e-3, 1.04e-3),
+                         Vec3{i * 1.96e-3, j * 1.96e-3, 1.05e-3 + k * 1.96e-3} +
+                             Vec3{rng.uniform(-2e-5, 2e-5), rng.uniform(-2e-5, 2e-5),
+                                  rng.uniform(0.0, 2e-5)},
+                         Vec3{rng.normal(), rng.normal(), rng.normal()} * 0.05);
+  // Two spheres falling apart from the rest, 0.1 mm from each other: their pair is listed (the
+  // skin) but apart, and nothing else pushes them along x.
+  sim.add_particle(m, 1e-3, {0.03, 0.01, 0.02}, {});
+  sim.add_particle(m, 1e-3, {0.03, 0.0121, 0.02}, {});
+  sim.run(40);
+  const auto& p = sim.particles();
+  return {p.x, p.v, p.w, sim.wall_load(0).force, sim.wall_load(0).torque, p.f, p.t};
+}
+
+TEST(PhysicsDeterminism, AJammedBedIsBitwiseTheSameOnOneTwoAndThreeThreads) {
+  const int saved = omp_get_max_threads();
+  // Gravity with a -0.0 component: taken as +0.0, so a pair apart (which one thread skips and
+  // the gather adds as +0.0) changes no sum: the two lone spheres' forces along x are +0.0 on
+  // any thread count (without it -0.0 on one thread).
+  for (const Vec3 g : {Vec3{0, 0, -9.81}, Vec3{-0.0, -0.0, -9.81}}) {
+    const Snapshot one = jammed(1, g);
+    for (int threads : {2, 3}) {
+      SCOPED_TRACE(threads);
+      const Snapshot many = jammed(threads, g);
+      EXPECT_TRUE(bitwise_equal(one.x, many.x));
+      EXPECT_TRUE(bitwise_equal(one.v, many.v));
+      EXPECT_TRUE(bitwise_equal(one.w, many.w));
+      EXPECT_TRUE(bitwise_equal(one.f, many.f));
+      EXPECT_TRUE(bitwise_equal(one.t, many.t));
+      EXPECT_TRUE(one.load_f == many.load_f);
+    }
+  }
+  omp_set_num_threads(saved);
 }
 
 // --threads 0: one thread per PARTICLES_PER_THREAD particles, at least one, at most the cores
