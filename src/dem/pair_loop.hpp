@@ -1,8 +1,8 @@
 #pragma once
 /// Phase 1 of the force computation (Simulation::compute_forces): every particle pair of a run
 /// of the sorted pair list once, its normal and tangential force stored per pair, and its force
-/// and torques either stored per pair (for the per-particle loop to gather) or, on one thread,
-/// added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
+/// and torques either stored per pair (for the per-particle loop to gather) or, with InPlace (one
+/// thread), added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
 /// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
 /// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
 /// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp
@@ -45,18 +45,21 @@ struct PairLoop {
   WallConventions wc;
   double dt;
   double near_limit;  ///< overlaps / smaller radius beyond it are passed to `worst`
-  /// Where set (one thread takes every pair, in order), each touching pair's force and torques
-  /// are added to its particles' sums here -- i's += F, T_i; j's -= F, += T_j -- instead of
-  /// stored per pair (`force`, `torque_i`, `torque_j` are then not written): the additions the
-  /// per-particle loop makes when it gathers, in the same order (a particle's pairs as j, then
-  /// as i, each in pair order), so the same bits. A pair that does not touch adds nothing; the
-  /// gather adds its +0.0, which changes no sum that starts from +0.0 (Simulation::set_gravity).
+  /// The particles' force and torque sums, for pair_range<..., InPlace = true> (one thread takes
+  /// every pair, in order): each touching pair's force and torques are added to its particles'
+  /// sums here -- i's += F, T_i; j's -= F, += T_j -- instead of stored per pair (`force`,
+  /// `torque_i`, `torque_j` are then not written): the additions the per-particle loop makes
+  /// when it gathers, in the same order (a particle's pairs as j, then as i, each in pair
+  /// order), so the same bits. A pair that does not touch adds nothing; the gather adds its
+  /// +0.0, which changes no sum that starts from +0.0 (Simulation::set_gravity). A template
+  /// parameter, not a test of these pointers: with the test in the loop two threads, which
+  /// store per pair, were 5% slower (BENCHMARKS.md, "A pair's results added in place").
   Vec3* __restrict sum_f = nullptr;
   Vec3* __restrict sum_t = nullptr;
 };
 
 /// The pairs [k_begin, k_end); `worst` = the largest overlap / smaller radius beyond near_limit.
-template <int W, class Law, bool Uniform>
+template <int W, class Law, bool Uniform, bool InPlace>
 FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, int k_end,
                               double& worst) {
   const Pair* __restrict pairs = a.pairs;
@@ -78,7 +81,7 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
   Vec3* __restrict sum_t = a.sum_t;
   auto gone = [&](int k) {  // a pair that does not touch: no force, its history reset
     history[k] = {};
-    if (!sum_f) {
+    if constexpr (!InPlace) {
       force[k] = {};
       torque_i[k] = {};
       torque_j[k] = {};
@@ -86,7 +89,7 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
     fn[k] = ft2[k] = 0.0;
   };
   auto put = [&](int k, int i, int j, const Vec3& f, const Vec3& t_i, const Vec3& t_j) {
-    if (sum_f) {
+    if constexpr (InPlace) {
       sum_f[i] += f;
       sum_t[i] += t_i;
       sum_f[j] -= f;
@@ -199,9 +202,9 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
   }
 }
 
-/// pair_range<4, Law, Uniform> built for AVX2 (pair_loop_avx2.cpp); call it only where
+/// pair_range<4, Law, Uniform, InPlace> built for AVX2 (pair_loop_avx2.cpp); call it only where
 /// has_avx2() and lanes::has_lanes<Law>.
-template <class Law, bool Uniform>
+template <class Law, bool Uniform, bool InPlace>
 void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, double& worst);
 
 /// Whether this processor has AVX2 (and the operating system saves its registers).

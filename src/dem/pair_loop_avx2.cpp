@@ -8,9 +8,9 @@
 
 namespace ft4dem::dem {
 
-template <class Law, bool Uniform>
+template <class Law, bool Uniform, bool InPlace>
 void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, double& worst) {
-  pair_range<4, Law, Uniform>(law, a, k_begin, k_end, worst);
+  pair_range<4, Law, Uniform, InPlace>(law, a, k_begin, k_end, worst);
 }
 
 template <class Law>
@@ -19,22 +19,22 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   wall_range<4, Law>(law, a, items, n, out);
 }
 
-#define FT4DEM_AVX2_LAW(ROLLING, COHESION)                                                      \
-  template void pair_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>, \
-                                true>(                                                          \
-      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
-      int, int, double&);                                                                       \
-  template void pair_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>, \
-                                false>(                                                         \
-      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
-      int, int, double&);                                                                       \
-  template void wall_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>>( \
-      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,    \
-      const WallItem*, int, WallResult*);
-FT4DEM_AVX2_LAW(RollingNone, CohesionNone)
-FT4DEM_AVX2_LAW(RollingNone, CohesionSjkr2)
-FT4DEM_AVX2_LAW(RollingCdt, CohesionNone)
-FT4DEM_AVX2_LAW(RollingCdt, CohesionSjkr2)
+#define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \
+  using NAME = ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>;                   \
+  template void pair_range_avx2<NAME, true, false>(const NAME&, const PairLoop&, int, int,      \
+                                                   double&);                                    \
+  template void pair_range_avx2<NAME, true, true>(const NAME&, const PairLoop&, int, int,       \
+                                                  double&);                                     \
+  template void pair_range_avx2<NAME, false, false>(const NAME&, const PairLoop&, int, int,     \
+                                                    double&);                                   \
+  template void pair_range_avx2<NAME, false, true>(const NAME&, const PairLoop&, int, int,      \
+                                                   double&);                                    \
+  template void wall_range_avx2<NAME>(const NAME&, const PairLoop&, const WallItem*, int,        \
+                                      WallResult*);
+FT4DEM_AVX2_LAW(LawNoneNone, RollingNone, CohesionNone)
+FT4DEM_AVX2_LAW(LawNoneSjkr2, RollingNone, CohesionSjkr2)
+FT4DEM_AVX2_LAW(LawCdtNone, RollingCdt, CohesionNone)
+FT4DEM_AVX2_LAW(LawCdtSjkr2, RollingCdt, CohesionSjkr2)
 #undef FT4DEM_AVX2_LAW
 
 }  // namespace ft4dem::dem

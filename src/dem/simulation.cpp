@@ -759,12 +759,13 @@ void Simulation::compute_forces(bool kick) {
     loop.sum_f = p_.f.data();
     loop.sum_t = p_.t.data();
   }
-  auto pair_loop = [&]<bool Uniform>(int k0, int k1, double& worst_here) {
+  auto pair_loop = [&]<bool Uniform, bool InPlace>(int k0, int k1, double& worst_here) {
     if constexpr (lanes::has_lanes<Law>) {
-      if (width == 4) return pair_range_avx2<Law, Uniform>(law, loop, k0, k1, worst_here);
-      if (width == 2) return pair_range<2, Law, Uniform>(law, loop, k0, k1, worst_here);
+      if (width == 4)
+        return pair_range_avx2<Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
+      if (width == 2) return pair_range<2, Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
     }
-    pair_range<1, Law, Uniform>(law, loop, k0, k1, worst_here);
+    pair_range<1, Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
   };
 
   // 2. Per chunk of particles: gather each particle's gravity and pairs (as j, then as i, in
@@ -808,8 +809,10 @@ void Simulation::compute_forces(bool kick) {
     const auto [p0, p1] = my_chunks(thread_pair_chunk_, nchunk);
     const int k0 = pair_begin_[std::size_t(p0) * FORCE_CHUNK];
     const int k1 = pair_begin_[std::min(n, std::size_t(p1) * FORCE_CHUNK)];
-    if (uniform_.on) pair_loop.template operator()<true>(k0, k1, worst);
-    else pair_loop.template operator()<false>(k0, k1, worst);
+    if (uniform_.on && in_place) pair_loop.template operator()<true, true>(k0, k1, worst);
+    else if (uniform_.on) pair_loop.template operator()<true, false>(k0, k1, worst);
+    else if (in_place) pair_loop.template operator()<false, true>(k0, k1, worst);
+    else pair_loop.template operator()<false, false>(k0, k1, worst);
     // Every pair's results are stored before any particle gathers them.
 #pragma omp barrier
     thread_local std::vector<WallItem> items;  // the chunk's wall contacts, by particle
