@@ -487,9 +487,17 @@ void Simulation::adopt_pairs(std::vector<Pair>& pairs) {
   pair_history_ = std::move(hist);
   find_uniform();
   const std::size_t np = pairs_.size();
-  pair_force_.assign(np, {});
-  pair_torque_i_.assign(np, {});
-  pair_torque_j_.assign(np, {});
+  // The per-pair force and torques only where the step gathers them (two threads or more,
+  // compute_forces()); one thread adds them in place and holds none: 72 bytes a pair fewer.
+  if (threads_ > 1) {
+    pair_force_.assign(np, {});
+    pair_torque_i_.assign(np, {});
+    pair_torque_j_.assign(np, {});
+  } else {
+    std::vector<Vec3>().swap(pair_force_);
+    std::vector<Vec3>().swap(pair_torque_i_);
+    std::vector<Vec3>().swap(pair_torque_j_);
+  }
   pair_fn_.assign(np, 0.0);
   pair_ft2_.assign(np, 0.0);
   pair_begin_.assign(n + 1, 0);
@@ -750,6 +758,14 @@ void Simulation::compute_forces(bool kick) {
                 near_limit};
   const int width = pair_width_;
   const bool in_place = threads_ <= 1 || nchunk < PARALLEL_MIN_CHUNKS;  // one thread
+  if (!in_place && pair_force_.size() != pairs_.size()) {  // more threads since the rebuild
+    pair_force_.assign(pairs_.size(), {});                 // (every pair is written each step)
+    pair_torque_i_.assign(pairs_.size(), {});
+    pair_torque_j_.assign(pairs_.size(), {});
+    loop.force = pair_force_.data();
+    loop.torque_i = pair_torque_i_.data();
+    loop.torque_j = pair_torque_j_.data();
+  }
   if (in_place) {
     const Vec3 weight = gravity_ * uniform_.mass;
     for (std::size_t i = 0; i < n; ++i) {

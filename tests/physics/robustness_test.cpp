@@ -64,7 +64,7 @@ TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
 // order; two and three threads store them per pair and gather them afterwards in that order
 // (PairLoop::sum_f): the same bits. (The settling box above has few contacts in its 150 steps:
 // it passes with the gather's order reversed; this one fails.)
-Snapshot jammed(int threads, Vec3 gravity) {
+Snapshot jammed(int threads, Vec3 gravity, int then_threads = 0) {
   SimulationOptions opt;
   opt.threads = threads;
   Simulation sim = make_sim(2e-7, gravity, opt, 0.05);
@@ -84,7 +84,13 @@ Snapshot jammed(int threads, Vec3 gravity) {
   // skin) but apart, and nothing else pushes them along x.
   sim.add_particle(m, 1e-3, {0.03, 0.01, 0.02}, {});
   sim.add_particle(m, 1e-3, {0.03, 0.0121, 0.02}, {});
-  sim.run(40);
+  if (then_threads > 0) {  // 20 steps on `threads`, then 20 on `then_threads`
+    sim.run(20);
+    sim.set_threads(then_threads);
+    sim.run(20);
+  } else {
+    sim.run(40);
+  }
   const auto& p = sim.particles();
   return {p.x, p.v, p.w, sim.wall_load(0).force, sim.wall_load(0).torque, p.f, p.t};
 }
@@ -106,6 +112,23 @@ TEST(PhysicsDeterminism, AJammedBedIsBitwiseTheSameOnOneTwoAndThreeThreads) {
       EXPECT_TRUE(bitwise_equal(one.t, many.t));
       EXPECT_TRUE(one.load_f == many.load_f);
     }
+  }
+  omp_set_num_threads(saved);
+}
+
+// One thread holds no per-pair force arrays (it adds each pair's results in place); a thread
+// count raised between steps, before the next rebuild, must size them: the same bits as a run on
+// one thread throughout, and back again.
+TEST(PhysicsDeterminism, AThreadCountChangedBetweenStepsKeepsTheBits) {
+  const int saved = omp_get_max_threads();
+  const Vec3 g{0, 0, -9.81};
+  const Snapshot one = jammed(1, g);
+  for (auto [first, then] : {std::pair{1, 2}, std::pair{2, 1}, std::pair{1, 3}}) {
+    SCOPED_TRACE(std::to_string(first) + " then " + std::to_string(then));
+    const Snapshot changed = jammed(first, g, then);
+    EXPECT_TRUE(bitwise_equal(one.x, changed.x));
+    EXPECT_TRUE(bitwise_equal(one.v, changed.v));
+    EXPECT_TRUE(bitwise_equal(one.f, changed.f));
   }
   omp_set_num_threads(saved);
 }
