@@ -1,8 +1,8 @@
 #pragma once
 /// Phase 1 of the force computation (Simulation::compute_forces): every particle pair of a run
-/// of the sorted pair list once, its normal and tangential force stored per pair, and its force
-/// and torques either stored per pair (for the per-particle loop to gather) or, with InPlace (one
-/// thread), added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
+/// of the sorted pair list once, its normal and tangential force stored per pair, its force and
+/// torques stored per pair (for the per-particle loop to gather) or, with InPlace (one thread),
+/// added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
 /// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
 /// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
 /// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp
