@@ -288,15 +288,19 @@ void Simulation::remove_particles(const std::vector<bool>& keep) {
   }
   pairs_ = std::move(pairs);
   pair_history_ = std::move(hist);
-  std::vector<WallSlot> slots(p_.size() * MAX_WALL_CONTACTS);
-  std::vector<int> count(p_.size(), 0);
-  for (std::size_t i = 0; i < n_old && !wall_slot_count_.empty(); ++i) {
-    if (map[i] < 0) continue;
+  // A kept particle's wall contacts move with it, in a block of its own until the next
+  // rebuild gives the blocks again.
+  std::vector<WallSlot> slots;
+  std::vector<int> block(p_.size(), -1), count(p_.size(), 0);
+  for (std::size_t i = 0; i < n_old && i < wall_slot_count_.size(); ++i) {
+    if (map[i] < 0 || wall_slot_count_[i] == 0) continue;
     count[map[i]] = wall_slot_count_[i];
-    for (int s = 0; s < MAX_WALL_CONTACTS; ++s)
-      slots[map[i] * MAX_WALL_CONTACTS + s] = wall_slots_[i * MAX_WALL_CONTACTS + s];
+    block[map[i]] = static_cast<int>(slots.size() / MAX_WALL_CONTACTS);
+    const WallSlot* from = slots_of(i);
+    slots.insert(slots.end(), from, from + MAX_WALL_CONTACTS);
   }
   wall_slots_ = std::move(slots);
+  wall_block_ = std::move(block);
   wall_slot_count_ = std::move(count);
   initialized_ = false;
 }
@@ -378,8 +382,8 @@ void Simulation::initialize() {
   }
   skin_ = initial_skin();
   choose_law();
-  if (wall_slot_count_.size() != p_.size()) {
-    wall_slots_.resize(p_.size() * MAX_WALL_CONTACTS);
+  if (wall_slot_count_.size() != p_.size()) {  // particles added: no slots yet (rebuild())
+    wall_block_.resize(p_.size(), -1);
     wall_slot_count_.resize(p_.size(), 0);
   }
   wall_loads_.assign(walls_.size(), {});
@@ -644,6 +648,7 @@ void Simulation::rebuild() {
     }
     if (costs) std::tie(pair_cost[ch + 1], particle_cost[ch + 1]) = chunk_cost(ch);
   }
+  assign_wall_blocks();
   steps_at_build_ = steps_;
   ++builds_;
   if (costs) {
@@ -652,6 +657,25 @@ void Simulation::rebuild() {
     thread_chunk_.clear();
     thread_pair_chunk_.clear();
   }
+}
+
+void Simulation::assign_wall_blocks() {
+  const std::size_t n = p_.size();
+  std::size_t blocks = 0;
+  for (std::size_t i = 0; i < n; ++i) blocks += wall_any_[i] || wall_slot_count_[i] > 0;
+  wall_slots_next_.resize(blocks * MAX_WALL_CONTACTS);
+  int next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int count = wall_slot_count_[i];
+    if (!wall_any_[i] && count == 0) {
+      wall_block_[i] = -1;
+      continue;
+    }
+    WallSlot* to = &wall_slots_next_[static_cast<std::size_t>(next) * MAX_WALL_CONTACTS];
+    if (count > 0) std::copy_n(slots_of(i), count, to);
+    wall_block_[i] = next++;
+  }
+  std::swap(wall_slots_, wall_slots_next_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -866,7 +890,7 @@ void Simulation::compute_forces(bool kick) {
         if (k < nitems && items[k].i == static_cast<int>(i)) {
           // The contacts in the order found (slot s is the particle's s-th contact).
           Vec3 f = p_.f[i], t = p_.t[i];
-          WallSlot* slot = &wall_slots_[i * MAX_WALL_CONTACTS];
+          WallSlot* slot = slots_of(i);
           for (; k < nitems && items[k].i == static_cast<int>(i); ++k, ++slot) {
             const WallResult& o = results[k];
             f += o.force;
@@ -974,7 +998,7 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
     if (c) push(static_cast<int>(k), c->point, w.to_world(c->point), w.dir_to_world(c->normal),
                 c->overlap);
   }
-  WallSlot* slots = &wall_slots_[static_cast<std::size_t>(i) * MAX_WALL_CONTACTS];
+  WallSlot* slots = slots_of(static_cast<std::size_t>(i));
   const int nold = wall_slot_count_[i];
   const int nfound = static_cast<int>(found.size());
   wall_slot_count_[i] = nfound;
@@ -1060,7 +1084,7 @@ void Simulation::diagnose_overlap(double worst) {
   }
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (int s = 0; s < wall_slot_count_[i]; ++s) {
-      const WallSlot& sl = wall_slots_[i * MAX_WALL_CONTACTS + s];
+      const WallSlot& sl = slots_of(i)[s];
       if (sl.overlap / p_.radius[i] > best) {
         best = sl.overlap / p_.radius[i];
         where.str("");
@@ -1089,7 +1113,8 @@ std::size_t Simulation::memory_bytes() const {
   s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
-  s += b(wall_slots_) + b(wall_slot_count_) + b(chunk_loads_) + b(wall_near_) + b(wall_any_);
+  s += b(wall_slots_) + b(wall_slots_next_) + b(wall_block_) + b(wall_slot_count_) +
+       b(chunk_loads_) + b(wall_near_) + b(wall_any_);
   s += grid_.memory_bytes();
   return s;
 }
@@ -1111,7 +1136,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   }
   for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
     for (int s = 0; s < wall_slot_count_[i]; ++s) {
-      const WallSlot& sl = wall_slots_[i * MAX_WALL_CONTACTS + s];
+      const WallSlot& sl = slots_of(i)[s];
       out.push_back({static_cast<int>(i), -1, sl.wall, sl.overlap, sl.f_normal, sl.f_tangential});
     }
   return out;
@@ -1157,7 +1182,11 @@ void Simulation::save_state(std::ostream& os) const {
   put_vec(os, p_.inertia); put_vec(os, p_.x); put_vec(os, p_.v); put_vec(os, p_.w);
   put_vec(os, p_.f); put_vec(os, p_.t);
   put_vec(os, pairs_); put_vec(os, pair_history_);
-  put_vec(os, wall_slots_); put_vec(os, wall_slot_count_);
+  // The wall contacts in use, particle by particle, then their counts (not the blocks).
+  std::vector<WallSlot> in_use;
+  for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
+    in_use.insert(in_use.end(), slots_of(i), slots_of(i) + wall_slot_count_[i]);
+  put_vec(os, in_use); put_vec(os, wall_slot_count_);
   put_vec(os, x_at_build_);
   put_vec(os, wall_origin_at_build_);
   put_vec(os, wall_angle_at_build_);
@@ -1191,7 +1220,8 @@ void Simulation::load_state(std::istream& is) {
   get_vec(is, p_.v, "the velocities"); get_vec(is, p_.w, "the angular velocities");
   get_vec(is, p_.f, "the forces"); get_vec(is, p_.t, "the torques");
   get_vec(is, pairs_, "the pair list"); get_vec(is, pair_history_, "the pair history");
-  get_vec(is, wall_slots_, "the wall contacts");
+  std::vector<WallSlot> in_use;
+  get_vec(is, in_use, "the wall contacts");
   get_vec(is, wall_slot_count_, "the wall contact counts");
   std::vector<Vec3> x_build;
   std::vector<Vec3> wo;
@@ -1227,8 +1257,27 @@ void Simulation::load_state(std::istream& is) {
   check_size(p_.f.size(), n, "the forces");
   check_size(p_.t.size(), n, "the torques");
   check_size(pair_history_.size(), pairs_.size(), "the pair history");
-  check_size(wall_slots_.size(), n * MAX_WALL_CONTACTS, "the wall contacts");
   check_size(wall_slot_count_.size(), n, "the wall contact counts");
+  std::size_t contacts_in_use = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = wall_slot_count_[i];
+    if (c < 0 || c > MAX_WALL_CONTACTS)
+      throw InputError("particle " + std::to_string(i) + " has " + std::to_string(c) +
+                       " wall contacts (at most " + std::to_string(MAX_WALL_CONTACTS) + ")");
+    contacts_in_use += static_cast<std::size_t>(c);
+  }
+  check_size(in_use.size(), contacts_in_use, "the wall contacts");
+  // A block for each particle holding contacts (rebuild() below gives the blocks again).
+  wall_block_.assign(n, -1);
+  wall_slots_.clear();
+  for (std::size_t i = 0, from = 0; i < n; ++i) {
+    const int c = wall_slot_count_[i];
+    if (c == 0) continue;
+    wall_block_[i] = static_cast<int>(wall_slots_.size() / MAX_WALL_CONTACTS);
+    wall_slots_.insert(wall_slots_.end(), in_use.begin() + from, in_use.begin() + from + c);
+    wall_slots_.resize(wall_slots_.size() + MAX_WALL_CONTACTS - c);
+    from += c;
+  }
   check_size(x_build.size(), n, "the positions at the last neighbour build");
   check_size(wa.size(), wo.size(), "the wall angles at the last neighbour build");
   check_size(offsets.size(), walls_.size(), "the load-controlled walls' offsets");
@@ -1271,12 +1320,8 @@ void Simulation::load_state(std::istream& is) {
         throw InputError("particle " + std::to_string(i) + (x == &p_.x[i] ? " is" : " was") +
                          " outside the simulation domain" +
                          (x == &p_.x[i] ? "" : " at the last neighbour build"));
-    const int c = wall_slot_count_[i];
-    if (c < 0 || c > MAX_WALL_CONTACTS)
-      throw InputError("particle " + std::to_string(i) + " has " + std::to_string(c) +
-                       " wall contacts (at most " + std::to_string(MAX_WALL_CONTACTS) + ")");
-    for (int s = 0; s < c; ++s) {
-      const int w = wall_slots_[i * MAX_WALL_CONTACTS + s].wall;
+    for (int s = 0; s < wall_slot_count_[i]; ++s) {
+      const int w = slots_of(i)[s].wall;
       if (w < 0 || w >= static_cast<int>(walls_.size()))
         throw InputError("particle " + std::to_string(i) + " touches wall " +
                          std::to_string(w) + "; the configuration has " +

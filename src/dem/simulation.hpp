@@ -248,9 +248,24 @@ class Simulation {
   std::vector<double> wall_angle_at_build_;
   std::vector<std::vector<int>> mesh_cand_begin_, mesh_cand_;  // per wall: CSR over particles
 
-  // Wall contact state per particle.
-  std::vector<WallSlot> wall_slots_;  // MAX_WALL_CONTACTS per particle
-  std::vector<int> wall_slot_count_;
+  // Wall contact state per particle. Only a particle that may touch a wall until the next
+  // rebuild (wall_any_) or holds a wall contact has slots: a block of MAX_WALL_CONTACTS of them,
+  // wall_block_[i] (-1: none), given at each rebuild in particle order, the slots in use carried
+  // over (BENCHMARKS.md, "Compact wall slots"). A bed's inner particles hold none: 832 bytes a
+  // particle fewer, and the blocks in use lie together.
+  std::vector<WallSlot> wall_slots_;       // MAX_WALL_CONTACTS per block
+  std::vector<WallSlot> wall_slots_next_;  // the blocks of the next rebuild (its buffer, reused)
+  std::vector<int> wall_block_;            // per particle: its block, or -1
+  std::vector<int> wall_slot_count_;       // per particle: its slots in use
+  WallSlot* slots_of(std::size_t i) {
+    return &wall_slots_[static_cast<std::size_t>(wall_block_[i]) * MAX_WALL_CONTACTS];
+  }
+  const WallSlot* slots_of(std::size_t i) const {
+    return &wall_slots_[static_cast<std::size_t>(wall_block_[i]) * MAX_WALL_CONTACTS];
+  }
+  /// Gives a block to each particle that may touch a wall or holds a contact, in particle
+  /// order, and moves the slots in use into it (rebuild(), after wall_any_).
+  void assign_wall_blocks();
   std::vector<std::uint32_t> wall_near_;  // per particle: bit k = analytic wall k may touch
   std::vector<std::uint8_t> wall_any_;    // per particle: may touch any wall (rebuild())
 

@@ -23,7 +23,9 @@ namespace ft4dem::dem {
 /// ends with each wall's load-control offset, speed and integral term (wall.hpp, LoadControl).
 /// Version 7: and its spin and the rotation turned by it. Version 8: then the neighbour skin
 /// the pair list was built with and the step of that build (the skin adapts, simulation.hpp).
-inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 8;
+/// Version 9: of the wall-contact slots only those in use, particle by particle (their count
+/// per particle as before), not 8 per particle.
+inline constexpr std::uint32_t STATE_LAYOUT_VERSION = 9;
 
 enum class StateKind : std::uint32_t { checkpoint = 1, bed = 2 };
 
