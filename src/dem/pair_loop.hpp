@@ -1,8 +1,9 @@
 #pragma once
-/// Phase 1 of the force computation (Simulation::compute_forces): every particle pair of a run
-/// of the sorted pair list once, its normal and tangential force stored per pair, its force and
-/// torques stored per pair (for the per-particle loop to gather) or, with InPlace (one thread),
-/// added to its two particles' sums at once, in pair order (PairLoop::sum_f). With W > 1 and a
+/// Phase 1 of the force computation (Simulation::compute_forces): each particle pair of a run
+/// of the sorted pair list, or of a list of pair indices (Indexed), once: its normal and
+/// tangential force stored per pair, its force and torques added to its two particles' sums at
+/// once (Put::in_place), or to j's with i's share stored per pair for i's thread to add later
+/// (Put::j_in_place), in the pairs' order (PairLoop::sum_f). With W > 1 and a
 /// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
 /// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
 /// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp
@@ -31,9 +32,8 @@ struct PairLoop {
   const int* __restrict material;
   const Pair* __restrict pairs;
   ContactHistory* __restrict history;
-  Vec3* __restrict force;
-  Vec3* __restrict torque_i;
-  Vec3* __restrict torque_j;
+  Vec3* __restrict force;     ///< Put::j_in_place: i's share of the force, per pair
+  Vec3* __restrict torque_i;  ///< Put::j_in_place: i's torque, per pair
   double* __restrict fn;   ///< signed normal force, N
   double* __restrict ft2;  ///< |tangential force|^2, N^2 (its root is taken in contacts())
   const PairParams* params;  ///< materials a, b: params[a * nmat + b]
@@ -45,29 +45,37 @@ struct PairLoop {
   WallConventions wc;
   double dt;
   double near_limit;  ///< overlaps / smaller radius beyond it are passed to `worst`
-  /// The particles' force and torque sums, for pair_range<..., InPlace = true> (one thread takes
-  /// every pair, in order): each touching pair's force and torques are added to its particles'
-  /// sums here -- i's += F, T_i; j's -= F, += T_j -- instead of stored per pair (`force`,
-  /// `torque_i`, `torque_j` are then not written): the additions the per-particle loop makes
-  /// when it gathers, in the same order (a particle's pairs as j, then as i, each in pair
-  /// order), so the same bits. A pair that does not touch adds nothing; the gather adds its
-  /// +0.0, which changes no sum that starts from +0.0 (Simulation::set_gravity). A template
-  /// parameter, not a test of these pointers: with the test in the loop two threads, which
-  /// store per pair, were 5% slower (BENCHMARKS.md, "A pair's results added in place").
+  /// The particles' force and torque sums, which each touching pair's results are added to
+  /// at once -- i's += F, T_i; j's -= F, += T_j -- in the pairs' order: a particle's pairs as j,
+  /// then as i, each in pair order (pairs are sorted by (i, j)), the same additions in the same
+  /// order whichever threads take the pairs (Simulation::compute_forces). A pair that does not
+  /// touch adds nothing (a stored share of it is +0.0, which changes no sum that starts from
+  /// +0.0: Simulation::set_gravity). How a pair is put is a template parameter, not a test in
+  /// the loop: with a test of pointers there, two threads ran 5% slower (BENCHMARKS.md, "A
+  /// pair's results added in place").
   Vec3* __restrict sum_f = nullptr;
   Vec3* __restrict sum_t = nullptr;
+  const int* __restrict order = nullptr;  ///< Indexed: the pairs to take, by index
 };
 
-/// The pairs [k_begin, k_end); `worst` = the largest overlap / smaller radius beyond near_limit.
-template <int W, class Law, bool Uniform, bool InPlace>
-FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, int k_end,
+/// How pair_range puts a pair's results.
+enum class Put {
+  in_place,    ///< into both particles' sums
+  j_in_place,  ///< into j's sum; i's share stored per pair (PairLoop::force, torque_i)
+};
+
+/// The pairs [q_begin, q_end) of the list, or those of order[q_begin, q_end) (Indexed); `worst`
+/// = the largest overlap / smaller radius beyond near_limit.
+template <int W, class Law, bool Uniform, Put P, bool Indexed>
+FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, int q_end,
                               double& worst) {
+  const int* __restrict order = a.order;
+  auto pair_at = [&](int q) { return Indexed ? order[q] : q; };
   const Pair* __restrict pairs = a.pairs;
   const Vec3* __restrict x = a.x;
   ContactHistory* __restrict history = a.history;
   Vec3* __restrict force = a.force;
   Vec3* __restrict torque_i = a.torque_i;
-  Vec3* __restrict torque_j = a.torque_j;
   double* __restrict fn = a.fn;
   double* __restrict ft2 = a.ft2;
   const double r_one = a.r_one;
@@ -81,24 +89,22 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
   Vec3* __restrict sum_t = a.sum_t;
   auto gone = [&](int k) {  // a pair that does not touch: no force, its history reset
     history[k] = {};
-    if constexpr (!InPlace) {
+    if constexpr (P == Put::j_in_place) {
       force[k] = {};
       torque_i[k] = {};
-      torque_j[k] = {};
     }
     fn[k] = ft2[k] = 0.0;
   };
   auto put = [&](int k, int i, int j, const Vec3& f, const Vec3& t_i, const Vec3& t_j) {
-    if constexpr (InPlace) {
+    if constexpr (P == Put::in_place) {
       sum_f[i] += f;
       sum_t[i] += t_i;
-      sum_f[j] -= f;
-      sum_t[j] += t_j;
     } else {
       force[k] = f;
       torque_i[k] = t_i;
-      torque_j[k] = t_j;
     }
+    sum_f[j] -= f;
+    sum_t[j] += t_j;
   };
   auto one = [&](int k) {  // a touching pair, alone
     const int i = pairs[k].i, j = pairs[k].j;
@@ -141,7 +147,8 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
                                        lanes::broadcast<W>(eff.i_eff)};
     int group[W];
     int filled = 0;
-    for (int k = k_begin; k < k_end; ++k) {
+    for (int q = q_begin; q < q_end; ++q) {
+      const int k = pair_at(q);
       if (!touching(k)) {
         gone(k);
         continue;
@@ -195,17 +202,18 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int k_begin, in
     }
     for (int l = 0; l < filled; ++l) one(group[l]);
   } else {
-    for (int k = k_begin; k < k_end; ++k) {
+    for (int q = q_begin; q < q_end; ++q) {
+      const int k = pair_at(q);
       if (touching(k)) one(k);
       else gone(k);
     }
   }
 }
 
-/// pair_range<4, Law, Uniform, InPlace> built for AVX2 (pair_loop_avx2.cpp); call it only where
-/// has_avx2() and lanes::has_lanes<Law>.
-template <class Law, bool Uniform, bool InPlace>
-void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, double& worst);
+/// pair_range<4, Law, Uniform, P, Indexed> built for AVX2 (pair_loop_avx2.cpp); call it only
+/// where has_avx2() and lanes::has_lanes<Law>.
+template <class Law, bool Uniform, Put P, bool Indexed>
+void pair_range_avx2(const Law& law, const PairLoop& a, int q_begin, int q_end, double& worst);
 
 /// Whether this processor has AVX2 (and the operating system saves its registers).
 bool has_avx2();

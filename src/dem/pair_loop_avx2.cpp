@@ -8,9 +8,9 @@
 
 namespace ft4dem::dem {
 
-template <class Law, bool Uniform, bool InPlace>
-void pair_range_avx2(const Law& law, const PairLoop& a, int k_begin, int k_end, double& worst) {
-  pair_range<4, Law, Uniform, InPlace>(law, a, k_begin, k_end, worst);
+template <class Law, bool Uniform, Put P, bool Indexed>
+void pair_range_avx2(const Law& law, const PairLoop& a, int q_begin, int q_end, double& worst) {
+  pair_range<4, Law, Uniform, P, Indexed>(law, a, q_begin, q_end, worst);
 }
 
 template <class Law>
@@ -19,16 +19,17 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   wall_range<4, Law>(law, a, items, n, out);
 }
 
+#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT, INDEXED)                                         \
+  template void pair_range_avx2<NAME, UNIFORM, PUT, INDEXED>(const NAME&, const PairLoop&, int,  \
+                                                             int, double&);
 #define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \
   using NAME = ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>;                   \
-  template void pair_range_avx2<NAME, true, false>(const NAME&, const PairLoop&, int, int,      \
-                                                   double&);                                    \
-  template void pair_range_avx2<NAME, true, true>(const NAME&, const PairLoop&, int, int,       \
-                                                  double&);                                     \
-  template void pair_range_avx2<NAME, false, false>(const NAME&, const PairLoop&, int, int,     \
-                                                    double&);                                   \
-  template void pair_range_avx2<NAME, false, true>(const NAME&, const PairLoop&, int, int,      \
-                                                   double&);                                    \
+  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place, false)                                           \
+  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place, true)                                            \
+  FT4DEM_AVX2_PAIRS(NAME, true, Put::j_in_place, true)                                          \
+  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place, false)                                          \
+  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place, true)                                           \
+  FT4DEM_AVX2_PAIRS(NAME, false, Put::j_in_place, true)                                         \
   template void wall_range_avx2<NAME>(const NAME&, const PairLoop&, const WallItem*, int,        \
                                       WallResult*);
 FT4DEM_AVX2_LAW(LawNoneNone, RollingNone, CohesionNone)
@@ -36,5 +37,6 @@ FT4DEM_AVX2_LAW(LawNoneSjkr2, RollingNone, CohesionSjkr2)
 FT4DEM_AVX2_LAW(LawCdtNone, RollingCdt, CohesionNone)
 FT4DEM_AVX2_LAW(LawCdtSjkr2, RollingCdt, CohesionSjkr2)
 #undef FT4DEM_AVX2_LAW
+#undef FT4DEM_AVX2_PAIRS
 
 }  // namespace ft4dem::dem

@@ -110,8 +110,9 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 // The cost of a chunk, in estimated instructions (callgrind, BENCHMARKS.md "Profile B after the
 // two levers", the blade at full depth). Pair loop: a touching pair ~430, one within the skin
 // only ~25 (touching at the rebuild stands for touching until the next). Per-particle loop and
-// half kick: a particle ~110, ~15 per pair it gathers (as i or j), and when it may touch a wall
-// ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
+// half kick: a particle ~110 (it gathered its pairs, ~15 each, until they were added in place:
+// without that term two threads ran 1.02-1.05x faster, BENCHMARKS.md "Each thread its own
+// particles' sums"), and when it may touch a wall ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
 // over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
 // the law). The two loops are split separately: they need not cost alike per chunk. Returns
 // chunk ch's two costs, of the pair loop and of the per-particle loop.
@@ -125,8 +126,7 @@ std::pair<double, double> Simulation::chunk_cost(int ch) const {
       const double reach = p_.radius[i] + p_.radius[j];
       cp += norm2(p_.x[i] - p_.x[j]) < reach * reach ? 430.0 : 25.0;
     }
-    cq += 110.0 + 15.0 * (pair_begin_[i + 1] - pair_begin_[i] + jref_begin_[i + 1] -
-                          jref_begin_[i]);
+    cq += 110.0;
     if (wall_any_[i] || wall_slot_count_[i] > 0) {
       int candidates = 0;
       for (std::size_t k = 0; k < walls_.size(); ++k)
@@ -288,6 +288,7 @@ void Simulation::remove_particles(const std::vector<bool>& keep) {
   }
   pairs_ = std::move(pairs);
   pair_history_ = std::move(hist);
+  ++pairs_gen_;
   // A kept particle's wall contacts move with it, in a block of its own until the next
   // rebuild gives the blocks again.
   std::vector<WallSlot> slots;
@@ -491,16 +492,16 @@ void Simulation::adopt_pairs(std::vector<Pair>& pairs) {
   pair_history_ = std::move(hist);
   find_uniform();
   const std::size_t np = pairs_.size();
-  // The per-pair force and torques only where the step gathers them (two threads or more,
-  // compute_forces()); one thread adds them in place and holds none: 72 bytes a pair fewer.
+  ++pairs_gen_;
+  own_end_.resize(n);
+  // i's share of a pair across two threads' runs only where two threads or more take the pairs
+  // (compute_forces()); one thread adds every pair in place and holds none: 48 bytes a pair.
   if (threads_ > 1) {
     pair_force_.assign(np, {});
     pair_torque_i_.assign(np, {});
-    pair_torque_j_.assign(np, {});
   } else {
     std::vector<Vec3>().swap(pair_force_);
     std::vector<Vec3>().swap(pair_torque_i_);
-    std::vector<Vec3>().swap(pair_torque_j_);
   }
   pair_fn_.assign(np, 0.0);
   pair_ft2_.assign(np, 0.0);
@@ -765,52 +766,54 @@ void Simulation::compute_forces(bool kick) {
   double worst = 0.0;
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
 
-  // 1. Particle pairs: each pair once, by chunks of their particle i; its force and torques
-  //    stored per pair, or on one thread added to the particles' sums at once (PairLoop::sum_f:
-  //    the same additions in the same order as the gather below, no per-pair store and read;
-  //    BENCHMARKS.md, "A pair's results added in place on one thread").
+  // 1. Particle pairs: each pair once, its force and torques added to its particles' sums at
+  //    once, in pair order (PairLoop::sum_f). One thread takes the list as it is. Two and more
+  //    take the runs of chunks of thread_pair_chunk_; each adds only to its own run's particles
+  //    (ThreadPairs): first the pairs from earlier runs into its run, then its own, and a
+  //    particle's pairs into later runs are added last, from their stored shares, in the
+  //    per-particle loop -- the additions and the order of one thread, so the same bits
+  //    (BENCHMARKS.md, "Each thread its own particles' sums").
   //    A bed of one kind of sphere (uniform_) takes its radius and PairEffective once: the same
   //    bits as per pair, four divisions and the partners' radius, mass and inertia fewer.
   //    The touching pairs are taken two or four at a time where the law allows (pair_loop.hpp).
   PairLoop loop{p_.x.data(),        p_.v.data(),          p_.w.data(),
                 p_.radius.data(),   p_.mass.data(),       p_.inertia.data(),
                 p_.material.data(), pairs_.data(),        pair_history_.data(),
-                pair_force_.data(), pair_torque_i_.data(), pair_torque_j_.data(),
-                pair_fn_.data(),    pair_ft2_.data(),     pair_params_.data(),
+                pair_force_.data(), pair_torque_i_.data(), pair_fn_.data(),
+                pair_ft2_.data(),   pair_params_.data(),
                 nmat_,              uniform_.material,    uniform_.radius,
                 uniform_.eff,       wc,                   dt,
                 near_limit};
   const int width = pair_width_;
-  const bool in_place = threads_ <= 1 || nchunk < PARALLEL_MIN_CHUNKS;  // one thread
-  if (!in_place && pair_force_.size() != pairs_.size()) {  // more threads since the rebuild
-    pair_force_.assign(pairs_.size(), {});                 // (every pair is written each step)
+  // The region's team: more than one thread only where these hold (its `if`, the ICV).
+  const bool many = nchunk >= PARALLEL_MIN_CHUNKS && omp_get_max_threads() > 1;
+  if (many && pair_force_.size() != pairs_.size()) {  // more threads since the rebuild
+    pair_force_.assign(pairs_.size(), {});
     pair_torque_i_.assign(pairs_.size(), {});
-    pair_torque_j_.assign(pairs_.size(), {});
     loop.force = pair_force_.data();
     loop.torque_i = pair_torque_i_.data();
-    loop.torque_j = pair_torque_j_.data();
   }
-  if (in_place) {
-    const Vec3 weight = gravity_ * uniform_.mass;
-    for (std::size_t i = 0; i < n; ++i) {
-      p_.f[i] = uniform_.on ? weight : gravity_ * p_.mass[i];
-      p_.t[i] = {};
-    }
-    loop.sum_f = p_.f.data();
-    loop.sum_t = p_.t.data();
-  }
-  auto pair_loop = [&]<bool Uniform, bool InPlace>(int k0, int k1, double& worst_here) {
+  if (many && thread_pairs_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    thread_pairs_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  loop.sum_f = p_.f.data();
+  loop.sum_t = p_.t.data();
+  auto pair_loop = [&]<bool Uniform, Put P, bool Indexed>(const PairLoop& a, int q0, int q1,
+                                                          double& worst_here) {
     if constexpr (lanes::has_lanes<Law>) {
       if (width == 4)
-        return pair_range_avx2<Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
-      if (width == 2) return pair_range<2, Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
+        return pair_range_avx2<Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
+      if (width == 2) return pair_range<2, Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
     }
-    pair_range<1, Law, Uniform, InPlace>(law, loop, k0, k1, worst_here);
+    pair_range<1, Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
+  };
+  auto pairs_of = [&]<Put P, bool Indexed>(const PairLoop& a, int q0, int q1, double& worst_here) {
+    if (uniform_.on) pair_loop.template operator()<true, P, Indexed>(a, q0, q1, worst_here);
+    else pair_loop.template operator()<false, P, Indexed>(a, q0, q1, worst_here);
   };
 
-  // 2. Per chunk of particles: gather each particle's gravity and pairs (as j, then as i, in
-  //    pair order: the order of the pair list, as the in-place sums of one thread take them),
-  //    and find its wall and mesh contacts (matched to their history); then the law of the
+  // 2. Per chunk of particles: on more than one thread add each particle's stored shares of
+  //    its pairs into later runs (the last of its pairs in pair order), and find its wall and
+  //    mesh contacts (matched to their history); then the law of the
   //    chunk's wall contacts, four at a time where the law has a lane form (wall_loop.hpp); then
   //    each particle's wall forces summed in order and (when stepping) its second half kick.
   //    Wall loads are summed per fixed chunk of particles, then over chunks in order, so the
@@ -846,14 +849,30 @@ void Simulation::compute_forces(bool kick) {
   double max_d2 = 0.0;  // the next step's largest displacement since the last rebuild
 #pragma omp parallel reduction(max : worst, bad, max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
+    const bool alone = omp_get_num_threads() == 1;
     const auto [p0, p1] = my_chunks(thread_pair_chunk_, nchunk);
-    const int k0 = pair_begin_[std::size_t(p0) * FORCE_CHUNK];
-    const int k1 = pair_begin_[std::min(n, std::size_t(p1) * FORCE_CHUNK)];
-    if (uniform_.on && in_place) pair_loop.template operator()<true, true>(k0, k1, worst);
-    else if (uniform_.on) pair_loop.template operator()<true, false>(k0, k1, worst);
-    else if (in_place) pair_loop.template operator()<false, true>(k0, k1, worst);
-    else pair_loop.template operator()<false, false>(k0, k1, worst);
-    // Every pair's results are stored before any particle gathers them.
+    const std::size_t first = std::min(n, std::size_t(p0) * FORCE_CHUNK);
+    const std::size_t last = std::min(n, std::size_t(p1) * FORCE_CHUNK);
+    for (std::size_t i = first; i < last; ++i) {  // the sums start from the weight
+      p_.f[i] = one_kind ? weight : gravity_ * p_.mass[i];
+      p_.t[i] = {};
+    }
+    if (alone) {
+      pairs_of.template operator()<Put::in_place, false>(loop, pair_begin_[first],
+                                                         pair_begin_[last], worst);
+    } else {
+      ThreadPairs& tp = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
+      if (tp.pairs_gen != pairs_gen_ || tp.first != first || tp.last != last)
+        list_thread_pairs(tp, first, last);
+      PairLoop mine = loop;
+      mine.order = tp.cross_in.data();
+      pairs_of.template operator()<Put::j_in_place, true>(
+          mine, 0, static_cast<int>(tp.cross_in.size()), worst);
+      mine.order = tp.own.data();
+      pairs_of.template operator()<Put::in_place, true>(mine, 0, static_cast<int>(tp.own.size()),
+                                                        worst);
+    }
+    // Every pair is added or its share stored before any particle's sum is completed.
 #pragma omp barrier
     thread_local std::vector<WallItem> items;  // the chunk's wall contacts, by particle
     thread_local std::vector<WallResult> results;
@@ -863,15 +882,9 @@ void Simulation::compute_forces(bool kick) {
       const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
       items.clear();
       for (std::size_t i = begin; i < end; ++i) {
-        if (!in_place) {
-          Vec3 f = one_kind ? weight : gravity_ * p_.mass[i];
-          Vec3 t{};
-          for (int r = jref_begin_[i]; r < jref_begin_[i + 1]; ++r) {  // pairs (h, i), h < i
-            const int k = jref_[r];
-            f -= pair_force_[k];
-            t += pair_torque_j_[k];
-          }
-          for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {  // pairs (i, j), j > i
+        if (!alone && own_end_[i] < pair_begin_[i + 1]) {  // its pairs into later runs, last
+          Vec3 f = p_.f[i], t = p_.t[i];
+          for (int k = own_end_[i]; k < pair_begin_[i + 1]; ++k) {
             f += pair_force_[k];
             t += pair_torque_i_[k];
           }
@@ -943,6 +956,26 @@ void Simulation::compute_forces(bool kick) {
     ahead_.dt = dt;
     ahead_.max_disp2 = max_d2;
   }
+}
+
+void Simulation::list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size_t last) {
+  tp.cross_in.clear();
+  tp.own.clear();
+  for (std::size_t p = first; p < last; ++p) {
+    // Its pairs as j from earlier runs: the first of its pairs as j (jref_ is in pair order).
+    for (int r = jref_begin_[p]; r < jref_begin_[p + 1]; ++r) {
+      const int k = jref_[r];
+      if (static_cast<std::size_t>(pairs_[k].i) >= first) break;
+      tp.cross_in.push_back(k);
+    }
+    int end = pair_begin_[p + 1];
+    while (end > pair_begin_[p] && static_cast<std::size_t>(pairs_[end - 1].j) >= last) --end;
+    own_end_[p] = end;
+    for (int k = pair_begin_[p]; k < end; ++k) tp.own.push_back(k);
+  }
+  tp.pairs_gen = pairs_gen_;
+  tp.first = first;
+  tp.last = last;
 }
 
 void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double near_limit,
@@ -1108,9 +1141,10 @@ std::size_t Simulation::memory_bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t s = b(p_.id) + b(p_.material) + b(p_.radius) + b(p_.mass) + b(p_.inertia) +
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
-  s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(pair_torque_j_) +
+  s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(own_end_) +
        b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
   s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
+  for (const ThreadPairs& tp : thread_pairs_) s += b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
   s += b(wall_slots_) + b(wall_slots_next_) + b(wall_block_) + b(wall_slot_count_) +

@@ -218,10 +218,26 @@ class Simulation {
   double max_disp2_ = 0.0;  // largest squared displacement since the last rebuild
   std::vector<Pair> pairs_;
   std::vector<ContactHistory> pair_history_;
-  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  std::vector<Vec3> pair_force_, pair_torque_i_;  // i's share of a pair across two threads' runs
   std::vector<double> pair_fn_, pair_ft2_;  // normal force, N; |tangential force|^2, N^2
   std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
   std::vector<int> jref_begin_, jref_;     // pairs with second index j
+  std::uint64_t pairs_gen_ = 0;            // counts the changes of pairs_ (adopt_pairs)
+  /// Two threads and more (compute_forces): thread t adds to the sums of the particles of its
+  /// run of the pair loop's chunks, [first, last), only. It takes first the pairs (i, j) with i
+  /// before its run and j in it (`cross_in`, Put::j_in_place: j's share added, i's stored), then
+  /// its own, i and j in its run (`own`, Put::in_place); a particle's pairs whose j lies beyond
+  /// its thread's run -- own_end_[i] to the end of its pairs, the pairs being sorted by (i, j) --
+  /// are taken by j's thread, and their stored shares added last, in the per-particle loop.
+  /// Kept while the pairs and the run stay the same.
+  struct ThreadPairs {
+    std::uint64_t pairs_gen = ~std::uint64_t{0};
+    std::size_t first = 0, last = 0;
+    std::vector<int> cross_in, own;
+  };
+  std::vector<ThreadPairs> thread_pairs_;
+  std::vector<int> own_end_;
+  void list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size_t last);
   std::vector<Vec3> x_at_build_;
   /// The next step's positions and velocities after its first half kick and drift, computed by
   /// a step's last pass over the particles (the same operations as integrate_first_half(), one
