@@ -109,23 +109,26 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 
 // The cost of a chunk, in estimated instructions (callgrind, BENCHMARKS.md "Profile B after the
 // two levers", the blade at full depth). Pair loop: a touching pair ~430, one within the skin
-// only ~25 (touching at the rebuild stands for touching until the next). Per-particle loop and
-// half kick: a particle ~110 (it gathered its pairs, ~15 each, until they were added in place:
-// without that term two threads ran 1.02-1.05x faster, BENCHMARKS.md "Each thread its own
-// particles' sums"), and when it may touch a wall ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts: 0.77e9 instructions
-// over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it holds (the slots and
-// the law). The two loops are split separately: they need not cost alike per chunk. Returns
+// only ~25 (touching at the rebuild stands for touching until the next), counted in the chunk of
+// its j, whose thread takes it (compute_forces). Per-particle loop and half kick: a particle
+// ~110 (it gathered its pairs, ~15 each, until they were added in place: without that term two
+// threads ran 1.02-1.05x faster, BENCHMARKS.md "Each thread its own particles' sums"), and when
+// it may touch a wall ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts:
+// 0.77e9 instructions over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it
+// holds (the slots and the law). The two loops are split separately: they need not cost alike per chunk. Returns
 // chunk ch's two costs, of the pair loop and of the per-particle loop.
 std::pair<double, double> Simulation::chunk_cost(int ch) const {
   const std::size_t n = p_.size();
   const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
   double cp = 0.0, cq = 0.0;
-  for (std::size_t i = b; i < e; ++i) {
-    for (int k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) {
-      const int j = pairs_[k].j;
+  for (std::size_t j = b; j < e; ++j) {
+    for (int r = jref_begin_[j]; r < jref_begin_[j + 1]; ++r) {
+      const int i = pairs_[jref_[r]].i;
       const double reach = p_.radius[i] + p_.radius[j];
       cp += norm2(p_.x[i] - p_.x[j]) < reach * reach ? 430.0 : 25.0;
     }
+  }
+  for (std::size_t i = b; i < e; ++i) {
     cq += 110.0;
     if (wall_any_[i] || wall_slot_count_[i] > 0) {
       int candidates = 0;
