@@ -25,6 +25,12 @@
 // design; the stiffest bed's settling takes ~2 million steps, most of `make bench`'s time).
 // FT4DEM_BENCH_BED=FILE keeps the prepared beds in FILE (the default deck) and FILE-2mm,
 // FILE-Y2e9, FILE-Y2e11, and reuses them (profiles start faster).
+//
+// Cache-line round trip (BM_CacheLineRoundTrip): one atomic passed back and forth between two
+// threads pinned to the first two CPUs, nanoseconds a round trip. What two threads of a step pay
+// for each line one writes and the other reads, and a barrier; on a shared virtual machine it
+// changes with where the host puts the two CPUs (BENCHMARKS.md, "Two threads and the host"), so
+// it is measured beside every figure of two threads.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -34,7 +40,11 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <thread>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <omp.h>
@@ -525,8 +535,58 @@ void BM_PairSearch(benchmark::State& state) {
   state.counters["skin_m"] = sim.skin();
 }
 
+void pin_to_cpu(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+void BM_CacheLineRoundTrip(benchmark::State& state) {
+  if (std::thread::hardware_concurrency() < 2) {
+    state.SkipWithError("needs two CPUs");
+    return;
+  }
+  constexpr long TRIPS = 100000;
+  alignas(64) std::atomic<long> ball{0};
+  std::atomic<bool> done{false};
+  std::thread partner([&] {  // answers each odd value with the next even one
+    pin_to_cpu(1);
+    long seen = 0;
+    while (!done.load(std::memory_order_acquire)) {
+      const long v = ball.load(std::memory_order_acquire);
+      if (v != seen && (v & 1)) {
+        ball.store(v + 1, std::memory_order_release);
+        seen = v + 1;
+      }
+    }
+  });
+  pin_to_cpu(0);
+  long v = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    for (long t = 0; t < TRIPS; ++t) {
+      ball.store(++v, std::memory_order_release);
+      while (ball.load(std::memory_order_acquire) == v) {
+      }
+      v = ball.load(std::memory_order_acquire);
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  done.store(true, std::memory_order_release);
+  partner.join();
+  cpu_set_t all;  // the benchmarks after this one run on any CPU again
+  CPU_ZERO(&all);
+  for (unsigned c = 0; c < std::thread::hardware_concurrency(); ++c) CPU_SET(c, &all);
+  pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+  state.counters["ns_per_round_trip"] =
+      seconds * 1e9 / static_cast<double>(state.iterations() * TRIPS);
+}
+
 }  // namespace
 
+BENCHMARK(BM_CacheLineRoundTrip)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_PairSearch)
     ->ArgNames({"threads"})
     ->Arg(1)
