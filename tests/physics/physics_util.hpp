@@ -171,6 +171,17 @@ std::string error_of(const std::function<void()>& f) {
 /// The scene of the determinism tests: friction, rolling friction, cohesion, walls and a mesh.
 /// `spheres` may narrow the radii (one radius: r_lo = r_hi) and give sphere 0 a twin of the
 /// material (the same properties and interactions under another index).
+/// A floor at z = 0 and four side walls at x, y = 0 and `side`, of material `m`.
+inline void add_open_box(Simulation& sim, int m, double side) {
+  sim.add_wall(plane_wall("floor", m, {0, 0, 0}, {0, 0, 1}));
+  for (int a = 0; a < 2; ++a) {
+    Vec3 n{};
+    n[a] = 1;
+    sim.add_wall(plane_wall("lo" + std::to_string(a), m, {0, 0, 0}, n));
+    sim.add_wall(plane_wall("hi" + std::to_string(a), m, {side, side, side}, -n));
+  }
+}
+
 struct PaddleBox {
   Simulation sim;
   int paddle = -1;
@@ -197,13 +208,7 @@ inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int c
     sim.set_interaction(ms, twin, in);
     sim.set_interaction(twin, twin, in);
   }
-  sim.add_wall(plane_wall("floor", ms, {0, 0, 0}, {0, 0, 1}));
-  for (int a = 0; a < 2; ++a) {
-    Vec3 n{};
-    n[a] = 1;
-    sim.add_wall(plane_wall("lo" + std::to_string(a), ms, {0, 0, 0}, n));
-    sim.add_wall(plane_wall("hi" + std::to_string(a), ms, {side, side, side}, -n));
-  }
+  add_open_box(sim, ms, side);
   Wall paddle;
   paddle.name = "paddle";
   paddle.type = WallType::mesh;

@@ -29,13 +29,7 @@ Simulation pressed_box(int threads, bool run = true) {
   const int m = sim.add_material(soft());
   sim.set_interaction(m, m, interaction(0.5, 0.4, 0.1, "cdt", 1e4));
   const double side = 2 * (R - 0.5 * (2 * R - SPACING)) + (SIDE - 1) * SPACING;
-  sim.add_wall(plane_wall("floor", m, {0, 0, 0}, {0, 0, 1}));
-  for (int a = 0; a < 2; ++a) {
-    Vec3 n{};
-    n[a] = 1;
-    sim.add_wall(plane_wall("lo" + std::to_string(a), m, {0, 0, 0}, n));
-    sim.add_wall(plane_wall("hi" + std::to_string(a), m, {side, side, side}, -n));
-  }
+  add_open_box(sim, m, side);
   const double first = 0.5 * SPACING;
   int k = 0;
   for (int c = 0; c < LAYERS; ++c)
@@ -53,6 +47,19 @@ std::vector<dem::ContactRecord> wall_contacts(const Simulation& sim) {
   for (const dem::ContactRecord& c : sim.contacts())
     if (c.wall >= 0) out.push_back(c);
   return out;
+}
+
+/// The same contacts, in the same order, with the same overlaps and forces.
+void expect_same(const std::vector<dem::ContactRecord>& got,
+                 const std::vector<dem::ContactRecord>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].i, want[k].i) << k;
+    EXPECT_EQ(got[k].wall, want[k].wall) << k;
+    EXPECT_EQ(got[k].overlap, want[k].overlap) << k;
+    EXPECT_EQ(got[k].f_normal, want[k].f_normal) << k;
+    EXPECT_EQ(got[k].f_tangential, want[k].f_tangential) << k;
+  }
 }
 
 }  // namespace
@@ -98,15 +105,7 @@ TEST(PhysicsWallSlots, AKeptSpheresWallContactsMoveWithIt) {
       e.i = new_index[c.i];
       expected.push_back(e);
     }
-  const std::vector<dem::ContactRecord> after = wall_contacts(sim);
-  ASSERT_EQ(after.size(), expected.size());
-  for (std::size_t k = 0; k < after.size(); ++k) {
-    EXPECT_EQ(after[k].i, expected[k].i) << k;
-    EXPECT_EQ(after[k].wall, expected[k].wall) << k;
-    EXPECT_EQ(after[k].overlap, expected[k].overlap) << k;
-    EXPECT_EQ(after[k].f_normal, expected[k].f_normal) << k;
-    EXPECT_EQ(after[k].f_tangential, expected[k].f_tangential) << k;
-  }
+  expect_same(wall_contacts(sim), expected);
   sim.run(200);
   EXPECT_FALSE(wall_contacts(sim).empty());
 }
@@ -132,14 +131,7 @@ TEST(PhysicsWallSlots, AStateWithWallContactsResumesBitForBit) {
   EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), bytes), 0);
   EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), bytes), 0);
   EXPECT_EQ(std::memcmp(a.w.data(), b.w.data(), bytes), 0);
-  const std::vector<dem::ContactRecord> ca = wall_contacts(first);
-  const std::vector<dem::ContactRecord> cb = wall_contacts(resumed);
-  ASSERT_EQ(ca.size(), cb.size());
-  for (std::size_t k = 0; k < ca.size(); ++k) {
-    EXPECT_EQ(ca[k].i, cb[k].i) << k;
-    EXPECT_EQ(ca[k].wall, cb[k].wall) << k;
-    EXPECT_EQ(ca[k].f_tangential, cb[k].f_tangential) << k;
-  }
+  expect_same(wall_contacts(resumed), wall_contacts(first));
 }
 
 }  // namespace ft4dem::physics_test
