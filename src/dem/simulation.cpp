@@ -115,8 +115,8 @@ std::vector<int> split_by_cost(const std::vector<double>& cost, int threads) {
 // threads ran 1.02-1.05x faster, BENCHMARKS.md "Each thread its own particles' sums"), and when
 // it may touch a wall ~200 more, ~70 per mesh triangle it has as a candidate (mesh_contacts:
 // 0.77e9 instructions over 5,000 steps, ~2,300 candidates a step) and ~600 per wall contact it
-// holds (the slots and the law). The two loops are split separately: they need not cost alike per chunk. Returns
-// chunk ch's two costs, of the pair loop and of the per-particle loop.
+// holds (the slots and the law). The two loops are split separately: they need not cost alike
+// per chunk. Returns chunk ch's two costs, of the pair loop and of the per-particle loop.
 std::pair<double, double> Simulation::chunk_cost(int ch) const {
   const std::size_t n = p_.size();
   const std::size_t b = std::size_t(ch) * FORCE_CHUNK, e = std::min(n, b + FORCE_CHUNK);
