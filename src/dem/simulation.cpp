@@ -1222,7 +1222,8 @@ void Simulation::save_state(std::ostream& os) const {
   // The wall contacts in use, particle by particle, then their counts (not the blocks).
   std::vector<WallSlot> in_use;
   for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
-    in_use.insert(in_use.end(), slots_of(i), slots_of(i) + wall_slot_count_[i]);
+    if (wall_slot_count_[i] > 0)  // (a particle without a block has none)
+      in_use.insert(in_use.end(), slots_of(i), slots_of(i) + wall_slot_count_[i]);
   put_vec(os, in_use); put_vec(os, wall_slot_count_);
   put_vec(os, x_at_build_);
   put_vec(os, wall_origin_at_build_);

@@ -273,6 +273,7 @@ class Simulation {
   std::vector<WallSlot> wall_slots_next_;  // the blocks of the next rebuild (its buffer, reused)
   std::vector<int> wall_block_;            // per particle: its block, or -1
   std::vector<int> wall_slot_count_;       // per particle: its slots in use
+  /// Particle i's block; only for a particle that has one (wall_block_[i] >= 0).
   WallSlot* slots_of(std::size_t i) {
     return &wall_slots_[static_cast<std::size_t>(wall_block_[i]) * MAX_WALL_CONTACTS];
   }
