@@ -292,20 +292,13 @@ void Simulation::remove_particles(const std::vector<bool>& keep) {
   pairs_ = std::move(pairs);
   pair_history_ = std::move(hist);
   ++pairs_gen_;
-  // A kept particle's wall contacts move with it, in a block of its own until the next
-  // rebuild gives the blocks again.
-  std::vector<WallSlot> slots;
-  std::vector<int> block(p_.size(), -1), count(p_.size(), 0);
-  for (std::size_t i = 0; i < n_old && i < wall_slot_count_.size(); ++i) {
-    if (map[i] < 0 || wall_slot_count_[i] == 0) continue;
-    count[map[i]] = wall_slot_count_[i];
-    block[map[i]] = static_cast<int>(slots.size() / MAX_WALL_CONTACTS);
-    const WallSlot* from = slots_of(i);
-    slots.insert(slots.end(), from, from + MAX_WALL_CONTACTS);
-  }
-  wall_slots_ = std::move(slots);
-  wall_block_ = std::move(block);
+  // A kept particle's wall contacts move with it (the next rebuild gives the blocks).
+  std::vector<WallSlot> in_use = wall_slots_in_use(&keep);
+  std::vector<int> count(p_.size(), 0);
+  for (std::size_t i = 0; i < n_old && i < wall_slot_count_.size(); ++i)
+    if (map[i] >= 0) count[map[i]] = wall_slot_count_[i];
   wall_slot_count_ = std::move(count);
+  take_wall_slots(std::move(in_use));
   initialized_ = false;
 }
 
@@ -387,7 +380,7 @@ void Simulation::initialize() {
   skin_ = initial_skin();
   choose_law();
   if (wall_slot_count_.size() != p_.size()) {  // particles added: no slots yet (rebuild())
-    wall_block_.resize(p_.size(), -1);
+    wall_slot_begin_.resize(p_.size(), -1);
     wall_slot_count_.resize(p_.size(), 0);
   }
   wall_loads_.assign(walls_.size(), {});
@@ -668,18 +661,38 @@ void Simulation::assign_wall_blocks() {
   std::size_t blocks = 0;
   for (std::size_t i = 0; i < n; ++i) blocks += wall_any_[i] || wall_slot_count_[i] > 0;
   wall_slots_next_.resize(blocks * MAX_WALL_CONTACTS);
-  int next = 0;
+  int next = 0;  // the next block's first slot
   for (std::size_t i = 0; i < n; ++i) {
     const int count = wall_slot_count_[i];
     if (!wall_any_[i] && count == 0) {
-      wall_block_[i] = -1;
+      wall_slot_begin_[i] = -1;
       continue;
     }
-    WallSlot* to = &wall_slots_next_[static_cast<std::size_t>(next) * MAX_WALL_CONTACTS];
-    if (count > 0) std::copy_n(slots_of(i), count, to);
-    wall_block_[i] = next++;
+    if (count > 0) std::copy_n(slots_of(i), count, &wall_slots_next_[next]);
+    wall_slot_begin_[i] = next;
+    next += MAX_WALL_CONTACTS;
   }
   std::swap(wall_slots_, wall_slots_next_);
+}
+
+std::vector<Simulation::WallSlot> Simulation::wall_slots_in_use(
+    const std::vector<bool>* keep) const {
+  std::vector<WallSlot> in_use;
+  for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
+    if (wall_slot_count_[i] > 0 && (!keep || (*keep)[i]))
+      in_use.insert(in_use.end(), slots_of(i), slots_of(i) + wall_slot_count_[i]);
+  return in_use;
+}
+
+void Simulation::take_wall_slots(std::vector<WallSlot> in_use) {
+  wall_slot_begin_.assign(wall_slot_count_.size(), -1);
+  int from = 0;
+  for (std::size_t i = 0; i < wall_slot_count_.size(); ++i) {
+    if (wall_slot_count_[i] == 0) continue;
+    wall_slot_begin_[i] = from;
+    from += wall_slot_count_[i];
+  }
+  wall_slots_ = std::move(in_use);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1150,7 +1163,7 @@ std::size_t Simulation::memory_bytes() const {
   for (const ThreadPairs& tp : thread_pairs_) s += b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
-  s += b(wall_slots_) + b(wall_slots_next_) + b(wall_block_) + b(wall_slot_count_) +
+  s += b(wall_slots_) + b(wall_slots_next_) + b(wall_slot_begin_) + b(wall_slot_count_) +
        b(chunk_loads_) + b(wall_near_) + b(wall_any_);
   s += grid_.memory_bytes();
   return s;
@@ -1220,11 +1233,7 @@ void Simulation::save_state(std::ostream& os) const {
   put_vec(os, p_.f); put_vec(os, p_.t);
   put_vec(os, pairs_); put_vec(os, pair_history_);
   // The wall contacts in use, particle by particle, then their counts (not the blocks).
-  std::vector<WallSlot> in_use;
-  for (std::size_t i = 0; i < wall_slot_count_.size(); ++i)
-    if (wall_slot_count_[i] > 0)  // (a particle without a block has none)
-      in_use.insert(in_use.end(), slots_of(i), slots_of(i) + wall_slot_count_[i]);
-  put_vec(os, in_use); put_vec(os, wall_slot_count_);
+  put_vec(os, wall_slots_in_use()); put_vec(os, wall_slot_count_);
   put_vec(os, x_at_build_);
   put_vec(os, wall_origin_at_build_);
   put_vec(os, wall_angle_at_build_);
@@ -1305,17 +1314,7 @@ void Simulation::load_state(std::istream& is) {
     contacts_in_use += static_cast<std::size_t>(c);
   }
   check_size(in_use.size(), contacts_in_use, "the wall contacts");
-  // A block for each particle holding contacts (rebuild() below gives the blocks again).
-  wall_block_.assign(n, -1);
-  wall_slots_.clear();
-  for (std::size_t i = 0, from = 0; i < n; ++i) {
-    const int c = wall_slot_count_[i];
-    if (c == 0) continue;
-    wall_block_[i] = static_cast<int>(wall_slots_.size() / MAX_WALL_CONTACTS);
-    wall_slots_.insert(wall_slots_.end(), in_use.begin() + from, in_use.begin() + from + c);
-    wall_slots_.resize(wall_slots_.size() + MAX_WALL_CONTACTS - c);
-    from += c;
-  }
+  take_wall_slots(std::move(in_use));  // rebuild() below gives the blocks
   check_size(x_build.size(), n, "the positions at the last neighbour build");
   check_size(wa.size(), wo.size(), "the wall angles at the last neighbour build");
   check_size(offsets.size(), walls_.size(), "the load-controlled walls' offsets");

@@ -222,7 +222,7 @@ class Simulation {
   std::vector<double> pair_fn_, pair_ft2_;  // normal force, N; |tangential force|^2, N^2
   std::vector<int> pair_begin_;            // pairs with first index i: [pair_begin_[i], pair_begin_[i+1])
   std::vector<int> jref_begin_, jref_;     // pairs with second index j
-  std::uint64_t pairs_gen_ = 0;            // counts the changes of pairs_ (adopt_pairs)
+  std::uint64_t pairs_gen_ = 0;            // counts the changes of pairs_
   /// Two threads and more (compute_forces): thread t adds to the sums of the particles of its
   /// run of the pair loop's chunks, [first, last), only. It takes first the pairs (i, j) with i
   /// before its run and j in it (`cross_in`, Put::j_in_place: j's share added, i's stored), then
@@ -265,24 +265,30 @@ class Simulation {
   std::vector<std::vector<int>> mesh_cand_begin_, mesh_cand_;  // per wall: CSR over particles
 
   // Wall contact state per particle. Only a particle that may touch a wall until the next
-  // rebuild (wall_any_) or holds a wall contact has slots: a block of MAX_WALL_CONTACTS of them,
-  // wall_block_[i] (-1: none), given at each rebuild in particle order, the slots in use carried
-  // over (BENCHMARKS.md, "Compact wall slots"). A bed's inner particles hold none: 832 bytes a
-  // particle fewer, and the blocks in use lie together.
-  std::vector<WallSlot> wall_slots_;       // MAX_WALL_CONTACTS per block
+  // rebuild (wall_any_) or holds a wall contact has slots: a block of MAX_WALL_CONTACTS of them
+  // from wall_slot_begin_[i] (-1: none), given at each rebuild in particle order, the slots in
+  // use carried over (BENCHMARKS.md, "Compact wall slots"). A bed's inner particles hold none:
+  // 832 bytes a particle fewer, and the blocks in use lie together. Between a load or a removal
+  // of particles and the rebuild that follows, the slots are those in use only, packed.
+  std::vector<WallSlot> wall_slots_;
   std::vector<WallSlot> wall_slots_next_;  // the blocks of the next rebuild (its buffer, reused)
-  std::vector<int> wall_block_;            // per particle: its block, or -1
+  std::vector<int> wall_slot_begin_;       // per particle: its first slot, or -1
   std::vector<int> wall_slot_count_;       // per particle: its slots in use
-  /// Particle i's block; only for a particle that has one (wall_block_[i] >= 0).
+  /// Particle i's slots; only for a particle that has some (wall_slot_begin_[i] >= 0).
   WallSlot* slots_of(std::size_t i) {
-    return &wall_slots_[static_cast<std::size_t>(wall_block_[i]) * MAX_WALL_CONTACTS];
+    return &wall_slots_[static_cast<std::size_t>(wall_slot_begin_[i])];
   }
   const WallSlot* slots_of(std::size_t i) const {
-    return &wall_slots_[static_cast<std::size_t>(wall_block_[i]) * MAX_WALL_CONTACTS];
+    return &wall_slots_[static_cast<std::size_t>(wall_slot_begin_[i])];
   }
   /// Gives a block to each particle that may touch a wall or holds a contact, in particle
   /// order, and moves the slots in use into it (rebuild(), after wall_any_).
   void assign_wall_blocks();
+  /// The slots in use, particle by particle (of the particles with keep[i] only, when given).
+  std::vector<WallSlot> wall_slots_in_use(const std::vector<bool>* keep = nullptr) const;
+  /// Takes `in_use` (wall_slots_in_use() of the particles and counts now held) as the slots,
+  /// packed, until the next rebuild gives the blocks.
+  void take_wall_slots(std::vector<WallSlot> in_use);
   std::vector<std::uint32_t> wall_near_;  // per particle: bit k = analytic wall k may touch
   std::vector<std::uint8_t> wall_any_;    // per particle: may touch any wall (rebuild())
 

@@ -164,13 +164,6 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
-/// A box of side `side` (floor and four walls), a paddle mesh (half-length `half`, 4.4 mm wide,
-/// z 3 to 8 mm) turning at `spin` rad/s about the box's vertical axis, and up to `count` spheres
-/// of radius 0.8-1.0 mm (soft, friction 0.6, CDT rolling friction 0.4, SJKR 2e4 J/m3) on a
-/// jittered lattice of pitch 2.3 mm that avoids the paddle, with random velocities (seeded).
-/// The scene of the determinism tests: friction, rolling friction, cohesion, walls and a mesh.
-/// `spheres` may narrow the radii (one radius: r_lo = r_hi) and give sphere 0 a twin of the
-/// material (the same properties and interactions under another index).
 /// A floor at z = 0 and four side walls at x, y = 0 and `side`, of material `m`.
 inline void add_open_box(Simulation& sim, int m, double side) {
   sim.add_wall(plane_wall("floor", m, {0, 0, 0}, {0, 0, 1}));
@@ -182,6 +175,13 @@ inline void add_open_box(Simulation& sim, int m, double side) {
   }
 }
 
+/// A box of side `side` (floor and four walls), a paddle mesh (half-length `half`, 4.4 mm wide,
+/// z 3 to 8 mm) turning at `spin` rad/s about the box's vertical axis, and up to `count` spheres
+/// of radius 0.8-1.0 mm (soft, friction 0.6, CDT rolling friction 0.4, SJKR 2e4 J/m3) on a
+/// jittered lattice of pitch 2.3 mm that avoids the paddle, with random velocities (seeded).
+/// The scene of the determinism tests: friction, rolling friction, cohesion, walls and a mesh.
+/// `spheres` may narrow the radii (one radius: r_lo = r_hi) and give sphere 0 a twin of the
+/// material (the same properties and interactions under another index).
 struct PaddleBox {
   Simulation sim;
   int paddle = -1;

@@ -61,9 +61,10 @@ TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
 // presses on its neighbours from the first step, so each particle's force and torque are sums
 // of some six pair results, about half as the pair's i and half as its j, in an order that
 // changes their bits. One thread adds each pair's results to its particles in place, in pair
-// order; two and three threads store them per pair and gather them afterwards in that order
-// (PairLoop::sum_f): the same bits. (The settling box above has few contacts in its 150 steps:
-// it passes with the gather's order reversed; this one fails.)
+// order; two and three threads each add them in place to their own run's particles, those of
+// pairs across two runs last, in that order (PairLoop::sum_f): the same bits. (The settling box
+// above has few contacts in its 150 steps: it passed with the old gather's order reversed; this
+// one failed.)
 Snapshot jammed(int threads, Vec3 gravity, int then_threads = 0) {
   SimulationOptions opt;
   opt.threads = threads;
