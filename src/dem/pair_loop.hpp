@@ -1,6 +1,6 @@
 #pragma once
-/// Phase 1 of the force computation (Simulation::compute_forces): each particle pair of a run
-/// of the sorted pair list, or of a list of pair indices (Indexed), once: its normal and
+/// Phase 1 of the force computation (Simulation::compute_forces): each particle pair of a list
+/// of pairs (PairRef: the two particles and the pair's index in the pair list), once: its normal and
 /// tangential force stored per pair, its force and torques added to its two particles' sums at
 /// once (Put::in_place), or to j's with i's share stored per pair for i's thread to add later
 /// (Put::j_in_place), in the pairs' order (PairLoop::sum_f). With W > 1 and a
@@ -30,7 +30,6 @@ struct PairLoop {
   const double* __restrict mass;
   const double* __restrict inertia;
   const int* __restrict material;
-  const Pair* __restrict pairs;
   ContactHistory* __restrict history;
   Vec3* __restrict force;     ///< Put::j_in_place: i's share of the force, per pair
   Vec3* __restrict torque_i;  ///< Put::j_in_place: i's torque, per pair
@@ -55,7 +54,6 @@ struct PairLoop {
   /// pair's results added in place").
   Vec3* __restrict sum_f = nullptr;
   Vec3* __restrict sum_t = nullptr;
-  const int* __restrict order = nullptr;  ///< Indexed: the pairs to take, by index
 };
 
 /// How pair_range puts a pair's results.
@@ -64,14 +62,10 @@ enum class Put {
   j_in_place,  ///< into j's sum; i's share stored per pair (PairLoop::force, torque_i)
 };
 
-/// The pairs [q_begin, q_end) of the list, or those of order[q_begin, q_end) (Indexed); `worst`
-/// = the largest overlap / smaller radius beyond near_limit.
-template <int W, class Law, bool Uniform, Put P, bool Indexed>
-FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, int q_end,
-                              double& worst) {
-  const int* __restrict order = a.order;
-  auto pair_at = [&](int q) { return Indexed ? order[q] : q; };
-  const Pair* __restrict pairs = a.pairs;
+/// The pairs refs[0, count); `worst` = the largest overlap / smaller radius beyond near_limit.
+template <int W, class Law, bool Uniform, Put P>
+FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, const PairRef* __restrict refs,
+                              int count, double& worst) {
   const Vec3* __restrict x = a.x;
   ContactHistory* __restrict history = a.history;
   Vec3* __restrict force = a.force;
@@ -106,8 +100,8 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, in
     sum_f[j] -= f;
     sum_t[j] += t_j;
   };
-  auto one = [&](int k) {  // a touching pair, alone
-    const int i = pairs[k].i, j = pairs[k].j;
+  auto one = [&](const PairRef& r) {  // a touching pair, alone
+    const int i = r.i, j = r.j, k = r.k;
     const Vec3 d = x[i] - x[j];
     const double ri = Uniform ? r_one : a.radius[i];
     const double rj = Uniform ? r_one : a.radius[j];
@@ -131,8 +125,8 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, in
     fn[k] = out.f_normal;
     ft2[k] = out.f_tangential2;
   };
-  auto touching = [&](int k) {
-    const int i = pairs[k].i, j = pairs[k].j;
+  auto touching = [&](const PairRef& r) {
+    const int i = r.i, j = r.j;
     const double ri = Uniform ? r_one : a.radius[i];
     const double rj = Uniform ? r_one : a.radius[j];
     return norm2(x[i] - x[j]) < (ri + rj) * (ri + rj);
@@ -145,21 +139,21 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, in
     const lanes::Effective<W> lane_eff{lanes::broadcast<W>(eff.r_eff),
                                        lanes::broadcast<W>(eff.m_eff),
                                        lanes::broadcast<W>(eff.i_eff)};
-    int group[W];
+    PairRef group[W];
     int filled = 0;
-    for (int q = q_begin; q < q_end; ++q) {
-      const int k = pair_at(q);
-      if (!touching(k)) {
-        gone(k);
+    for (int q = 0; q < count; ++q) {
+      const PairRef r = refs[q];
+      if (!touching(r)) {
+        gone(r.k);
         continue;
       }
-      group[filled++] = k;
+      group[filled++] = r;
       if (filled < W) continue;
       filled = 0;
       int gi[W], gj[W];
       for (int l = 0; l < W; ++l) {
-        gi[l] = pairs[group[l]].i;
-        gj[l] = pairs[group[l]].j;
+        gi[l] = group[l].i;
+        gj[l] = group[l].j;
       }
       R ri, rj;
       lanes::Params<W> pp = lane_params;
@@ -188,12 +182,12 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, in
       const lanes::Point<W> cp = lanes::make_pair_contact<W>(
           e, d / dist, overlap, ri, rj, lanes::gather<W>(a.v, gi), lanes::gather<W>(a.w, gi),
           lanes::gather<W>(a.v, gj), lanes::gather<W>(a.w, gj), a.dt);
-      V shear = V::of([&](int l) -> const Vec3& { return history[group[l]].shear; });
+      V shear = V::of([&](int l) -> const Vec3& { return history[group[l].k].shear; });
       const lanes::Output<W> out = lanes::apply<W>(law, pp, cp.state, shear);
       const V t_i = lanes::cross(cp.arm_i, out.force) + out.torque;
       const V t_j = lanes::cross(cp.arm_j, -out.force) - out.torque;
       for (int l = 0; l < W; ++l) {
-        const int k = group[l];
+        const int k = group[l].k;
         history[k].shear = shear.lane(l);
         put(k, gi[l], gj[l], out.force.lane(l), t_i.lane(l), t_j.lane(l));
         fn[k] = out.f_normal[l];
@@ -202,18 +196,18 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, int q_begin, in
     }
     for (int l = 0; l < filled; ++l) one(group[l]);
   } else {
-    for (int q = q_begin; q < q_end; ++q) {
-      const int k = pair_at(q);
-      if (touching(k)) one(k);
-      else gone(k);
+    for (int q = 0; q < count; ++q) {
+      if (touching(refs[q])) one(refs[q]);
+      else gone(refs[q].k);
     }
   }
 }
 
-/// pair_range<4, Law, Uniform, P, Indexed> built for AVX2 (pair_loop_avx2.cpp); call it only
-/// where has_avx2() and lanes::has_lanes<Law>.
-template <class Law, bool Uniform, Put P, bool Indexed>
-void pair_range_avx2(const Law& law, const PairLoop& a, int q_begin, int q_end, double& worst);
+/// pair_range<4, Law, Uniform, P> built for AVX2 (pair_loop_avx2.cpp); call it only where
+/// has_avx2() and lanes::has_lanes<Law>.
+template <class Law, bool Uniform, Put P>
+void pair_range_avx2(const Law& law, const PairLoop& a, const PairRef* refs, int count,
+                     double& worst);
 
 /// Whether this processor has AVX2 (and the operating system saves its registers).
 bool has_avx2();

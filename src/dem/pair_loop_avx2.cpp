@@ -8,9 +8,10 @@
 
 namespace ft4dem::dem {
 
-template <class Law, bool Uniform, Put P, bool Indexed>
-void pair_range_avx2(const Law& law, const PairLoop& a, int q_begin, int q_end, double& worst) {
-  pair_range<4, Law, Uniform, P, Indexed>(law, a, q_begin, q_end, worst);
+template <class Law, bool Uniform, Put P>
+void pair_range_avx2(const Law& law, const PairLoop& a, const PairRef* refs, int count,
+                     double& worst) {
+  pair_range<4, Law, Uniform, P>(law, a, refs, count, worst);
 }
 
 template <class Law>
@@ -19,17 +20,15 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   wall_range<4, Law>(law, a, items, n, out);
 }
 
-#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT, INDEXED)                                         \
-  template void pair_range_avx2<NAME, UNIFORM, PUT, INDEXED>(const NAME&, const PairLoop&, int,  \
-                                                             int, double&);
+#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT)                                                  \
+  template void pair_range_avx2<NAME, UNIFORM, PUT>(const NAME&, const PairLoop&,               \
+                                                    const PairRef*, int, double&);
 #define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \
   using NAME = ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>;                   \
-  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place, false)                                           \
-  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place, true)                                            \
-  FT4DEM_AVX2_PAIRS(NAME, true, Put::j_in_place, true)                                          \
-  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place, false)                                          \
-  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place, true)                                           \
-  FT4DEM_AVX2_PAIRS(NAME, false, Put::j_in_place, true)                                         \
+  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place)                                                  \
+  FT4DEM_AVX2_PAIRS(NAME, true, Put::j_in_place)                                                \
+  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place)                                                 \
+  FT4DEM_AVX2_PAIRS(NAME, false, Put::j_in_place)                                               \
   template void wall_range_avx2<NAME>(const NAME&, const PairLoop&, const WallItem*, int,        \
                                       WallResult*);
 FT4DEM_AVX2_LAW(LawNoneNone, RollingNone, CohesionNone)

@@ -292,6 +292,7 @@ void Simulation::remove_particles(const std::vector<bool>& keep) {
   pairs_ = std::move(pairs);
   pair_history_ = std::move(hist);
   ++pairs_gen_;
+  near_valid_ = false;
   // A kept particle's wall contacts move with it (the next rebuild gives the blocks).
   std::vector<WallSlot> in_use = wall_slots_in_use(&keep);
   std::vector<int> count(p_.size(), 0);
@@ -351,6 +352,9 @@ void Simulation::choose_law() {
   const int asked = options_.pair_lanes;
   if (asked != 0 && asked != 1 && asked != 2 && asked != 4)
     throw InputError("simulation: pair_lanes must be 0, 1, 2 or 4, not " + std::to_string(asked));
+  if (!(options_.near_skin > 0.0 && options_.near_skin <= 1.0))
+    throw InputError("simulation: near_skin must be in (0, 1] (a fraction of the skin), not " +
+                     fmt(options_.near_skin));
   const bool lanes = visit_law(law_, [](const auto& l) {
     return lanes::has_lanes<std::decay_t<decltype(l)>>;
   });
@@ -399,6 +403,7 @@ void Simulation::initialize() {
   pair_history_ = pair_history;
   wall_slots_ = wall_slots;
   wall_slot_count_ = wall_slot_count;
+  near_valid_ = false;  // the history put back: the next near list resets its pairs apart
 }
 
 void Simulation::update_walls(double t) {
@@ -417,6 +422,48 @@ bool Simulation::needs_rebuild() const {
     if (max_d + wall_d > skin_) return true;
   }
   return false;
+}
+
+void Simulation::update_near() {
+  // A pair apart by more than near_skin_ when the list was built cannot touch while no particle
+  // has moved half of it (a hair less, for the rounding of the two tests).
+  const double half = 0.5 * near_skin_ * (1.0 - 1e-9);
+  if (near_valid_ && max_near_disp2_ < half * half) return;
+  build_near();
+}
+
+void Simulation::build_near() {
+  near_skin_ = options_.near_skin * skin_;
+  const std::size_t np = pairs_.size();
+  // A pair apart that was not in the last near list is reset already; after a change of the
+  // pairs or their history every pair apart is.
+  const bool all = !near_valid_ || near_in_.size() != np;
+  near_in_.resize(np);
+  near_pairs_.resize(np);
+  const bool shares = pair_force_.size() == np;
+  const Vec3* __restrict x = p_.x.data();
+  const double* __restrict r = p_.radius.data();
+  PairRef* __restrict out = near_pairs_.data();
+  std::uint8_t* __restrict in_near = near_in_.data();
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    const int i = pairs_[k].i, j = pairs_[k].j;
+    const double reach = r[i] + r[j] + near_skin_;
+    const bool in = norm2(x[i] - x[j]) < reach * reach;
+    out[m] = {i, j, static_cast<int>(k)};
+    m += in;
+    if (!in && (all || in_near[k])) {  // apart: what the pair loop would set (`gone`)
+      pair_history_[k] = {};
+      pair_fn_[k] = pair_ft2_[k] = 0.0;
+      if (shares) pair_force_[k] = pair_torque_i_[k] = {};
+    }
+    in_near[k] = in;
+  }
+  near_pairs_.resize(m);
+  x_at_near_ = p_.x;
+  max_near_disp2_ = 0.0;
+  near_valid_ = true;
+  ++near_gen_;
 }
 
 double Simulation::initial_skin() const {
@@ -648,6 +695,7 @@ void Simulation::rebuild() {
   assign_wall_blocks();
   steps_at_build_ = steps_;
   ++builds_;
+  near_valid_ = false;
   if (costs) {
     split_by_costs(pair_cost, particle_cost);
   } else {
@@ -738,6 +786,7 @@ void Simulation::take_ahead() {
   std::swap(p_.v, ahead_.v);
   std::swap(p_.w, ahead_.w);
   max_disp2_ = ahead_.max_disp2;
+  max_near_disp2_ = ahead_.max_near_disp2;
 }
 
 // The first half kick and drift where no step computed them ahead (the first step, or after a
@@ -749,11 +798,13 @@ void Simulation::integrate_first_half() {
   const int nchunk = chunk_count(n);
   const double h = 0.5 * dt_;
   double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
+  double max_near_d2 = 0.0;  // and since the near list (update_near())
+  const Vec3* x_near = near_valid_ ? x_at_near_.data() : nullptr;
   // A bed of one kind of sphere: h / m and h / I once (the same bits as per particle).
   const bool one_kind = uniform_.on;
   const double h_m = one_kind ? h / uniform_.mass : 0.0;
   const double h_i = one_kind ? h / uniform_.inertia : 0.0;
-#pragma omp parallel reduction(max : max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
+#pragma omp parallel reduction(max : max_d2, max_near_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
     const auto [c0, c1] = my_chunks(thread_chunk_, nchunk);
     const std::size_t end = std::min(n, std::size_t(c1) * FORCE_CHUNK);
@@ -762,9 +813,11 @@ void Simulation::integrate_first_half() {
       p_.w[i] += p_.t[i] * (one_kind ? h_i : h / p_.inertia[i]);
       p_.x[i] += p_.v[i] * dt_;
       max_d2 = std::max(max_d2, norm2(p_.x[i] - x_at_build_[i]));
+      if (x_near) max_near_d2 = std::max(max_near_d2, norm2(p_.x[i] - x_near[i]));
     }
   }
   max_disp2_ = max_d2;
+  max_near_disp2_ = max_near_d2;
 }
 
 template <class Law>
@@ -781,9 +834,12 @@ void Simulation::compute_forces(bool kick) {
   // taken only for overlaps beyond a hair less than the limit (the same diagnosis, bit for bit).
   double worst = 0.0;
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
+  update_near();
 
   // 1. Particle pairs: each pair once, its force and torques added to its particles' sums at
-  //    once, in pair order (PairLoop::sum_f). One thread takes the list as it is. Two and more
+  //    once, in pair order (PairLoop::sum_f). Only the pairs of the near list: no other pair
+  //    can touch (update_near(); BENCHMARKS.md, "The near list"). One thread takes that list
+  //    as it is. Two and more
   //    take the runs of chunks of thread_pair_chunk_; each adds only to its own run's particles
   //    (ThreadPairs): first the pairs from earlier runs into its run, then its own, and a
   //    particle's pairs into later runs are added last, from their stored shares, in the
@@ -794,7 +850,7 @@ void Simulation::compute_forces(bool kick) {
   //    The touching pairs are taken two or four at a time where the law allows (pair_loop.hpp).
   PairLoop loop{p_.x.data(),        p_.v.data(),          p_.w.data(),
                 p_.radius.data(),   p_.mass.data(),       p_.inertia.data(),
-                p_.material.data(), pairs_.data(),        pair_history_.data(),
+                p_.material.data(), pair_history_.data(),
                 pair_force_.data(), pair_torque_i_.data(), pair_fn_.data(),
                 pair_ft2_.data(),   pair_params_.data(),
                 nmat_,              uniform_.material,    uniform_.radius,
@@ -813,18 +869,20 @@ void Simulation::compute_forces(bool kick) {
     thread_pairs_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   loop.sum_f = p_.f.data();
   loop.sum_t = p_.t.data();
-  auto pair_loop = [&]<bool Uniform, Put P, bool Indexed>(const PairLoop& a, int q0, int q1,
-                                                          double& worst_here) {
+  auto pair_loop = [&]<bool Uniform, Put P>(const std::vector<PairRef>& refs,
+                                             double& worst_here) {
+    const int count = static_cast<int>(refs.size());
     if constexpr (lanes::has_lanes<Law>) {
       if (width == 4)
-        return pair_range_avx2<Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
-      if (width == 2) return pair_range<2, Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
+        return pair_range_avx2<Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
+      if (width == 2)
+        return pair_range<2, Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
     }
-    pair_range<1, Law, Uniform, P, Indexed>(law, a, q0, q1, worst_here);
+    pair_range<1, Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
   };
-  auto pairs_of = [&]<Put P, bool Indexed>(const PairLoop& a, int q0, int q1, double& worst_here) {
-    if (uniform_.on) pair_loop.template operator()<true, P, Indexed>(a, q0, q1, worst_here);
-    else pair_loop.template operator()<false, P, Indexed>(a, q0, q1, worst_here);
+  auto pairs_of = [&]<Put P>(const std::vector<PairRef>& refs, double& worst_here) {
+    if (uniform_.on) pair_loop.template operator()<true, P>(refs, worst_here);
+    else pair_loop.template operator()<false, P>(refs, worst_here);
   };
 
   // 2. Per chunk of particles: on more than one thread add each particle's stored shares of
@@ -863,7 +921,10 @@ void Simulation::compute_forces(bool kick) {
   Vec3* __restrict ahead_v = ahead_.v.data();
   Vec3* __restrict ahead_w = ahead_.w.data();
   double max_d2 = 0.0;  // the next step's largest displacement since the last rebuild
-#pragma omp parallel reduction(max : worst, bad, max_d2) if (nchunk >= PARALLEL_MIN_CHUNKS)
+  double max_near_d2 = 0.0;  // and since the near list
+  const Vec3* __restrict x_near = x_at_near_.data();
+#pragma omp parallel reduction(max : worst, bad, max_d2, max_near_d2) \
+    if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
     const bool alone = omp_get_num_threads() == 1;
     const auto [p0, p1] = my_chunks(thread_pair_chunk_, nchunk);
@@ -874,19 +935,14 @@ void Simulation::compute_forces(bool kick) {
       p_.t[i] = {};
     }
     if (alone) {
-      pairs_of.template operator()<Put::in_place, false>(loop, pair_begin_[first],
-                                                         pair_begin_[last], worst);
+      pairs_of.template operator()<Put::in_place>(near_pairs_, worst);
     } else {
       ThreadPairs& tp = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
-      if (tp.pairs_gen != pairs_gen_ || tp.first != first || tp.last != last)
+      if (tp.pairs_gen != pairs_gen_ || tp.near_gen != near_gen_ || tp.first != first ||
+          tp.last != last)
         list_thread_pairs(tp, first, last);
-      PairLoop mine = loop;
-      mine.order = tp.cross_in.data();
-      pairs_of.template operator()<Put::j_in_place, true>(
-          mine, 0, static_cast<int>(tp.cross_in.size()), worst);
-      mine.order = tp.own.data();
-      pairs_of.template operator()<Put::in_place, true>(mine, 0, static_cast<int>(tp.own.size()),
-                                                        worst);
+      pairs_of.template operator()<Put::j_in_place>(tp.cross_in, worst);
+      pairs_of.template operator()<Put::in_place>(tp.own, worst);
     }
     // Every pair is added or its share stored before any particle's sum is completed.
 #pragma omp barrier
@@ -954,6 +1010,7 @@ void Simulation::compute_forces(bool kick) {
         ahead_w[i] = w + p_.t[i] * h_ii;
         ahead_x[i] = x_next;
         max_d2 = std::max(max_d2, norm2(x_next - x_at_build_[i]));
+        max_near_d2 = std::max(max_near_d2, norm2(x_next - x_near[i]));
       }
     }
   }
@@ -971,6 +1028,7 @@ void Simulation::compute_forces(bool kick) {
     ahead_.on = true;
     ahead_.dt = dt;
     ahead_.max_disp2 = max_d2;
+    ahead_.max_near_disp2 = max_near_d2;
   }
 }
 
@@ -982,14 +1040,16 @@ void Simulation::list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size
     for (int r = jref_begin_[p]; r < jref_begin_[p + 1]; ++r) {
       const int k = jref_[r];
       if (static_cast<std::size_t>(pairs_[k].i) >= first) break;
-      tp.cross_in.push_back(k);
+      if (near_in_[k]) tp.cross_in.push_back({pairs_[k].i, static_cast<int>(p), k});
     }
     int end = pair_begin_[p + 1];
     while (end > pair_begin_[p] && static_cast<std::size_t>(pairs_[end - 1].j) >= last) --end;
     own_end_[p] = end;
-    for (int k = pair_begin_[p]; k < end; ++k) tp.own.push_back(k);
+    for (int k = pair_begin_[p]; k < end; ++k)
+      if (near_in_[k]) tp.own.push_back({static_cast<int>(p), pairs_[k].j, k});
   }
   tp.pairs_gen = pairs_gen_;
+  tp.near_gen = near_gen_;
   tp.first = first;
   tp.last = last;
 }
@@ -1158,7 +1218,8 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t s = b(p_.id) + b(p_.material) + b(p_.radius) + b(p_.mass) + b(p_.inertia) +
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
   s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(own_end_) +
-       b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_);
+       b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_) +
+       b(near_pairs_) + b(near_in_) + b(x_at_near_);
   s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
   for (const ThreadPairs& tp : thread_pairs_) s += b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
@@ -1412,6 +1473,7 @@ void Simulation::load_state(std::istream& is) {
     skin_ = options_.skin;
     rebuild();
   }
+  near_valid_ = false;  // the saved history was put back after the rebuild
   initialized_ = true;
   // Forces of the saved state were saved (f, t); pair force buffers are recomputed at the next
   // step from the positions, so nothing else is needed.

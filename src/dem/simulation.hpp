@@ -38,6 +38,11 @@ struct SimulationOptions {
   /// processor allows (4 with AVX2, else 2), or 1, 2 or 4 (4 without AVX2 is 2). The same bits
   /// for every choice (tests/physics/lanes_test.cpp).
   int pair_lanes = 0;
+  /// The near list's skin, a fraction of the skin (Simulation::build_near): the pair loop takes
+  /// only the pairs that were within it of touching, until a particle has moved half of it.
+  /// 1 = every pair of the list. The same bits for every choice; 0.1 is the fastest of 0.07 to
+  /// 0.2 on the FT4 beds (BENCHMARKS.md, "The near list").
+  double near_skin = 0.1;
 };
 
 /// One contact, for output.
@@ -232,13 +237,30 @@ class Simulation {
   /// Kept while the pairs and the run stay the same.
   struct ThreadPairs {
     std::uint64_t pairs_gen = ~std::uint64_t{0};
+    std::uint64_t near_gen = ~std::uint64_t{0};
     std::size_t first = 0, last = 0;
-    std::vector<int> cross_in, own;
+    std::vector<PairRef> cross_in, own;
   };
   std::vector<ThreadPairs> thread_pairs_;
   std::vector<int> own_end_;
   void list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size_t last);
   std::vector<Vec3> x_at_build_;
+  /// The near list: the pairs of the list that were within near_skin_ of touching when it was
+  /// built (near_pairs_, ascending; near_in_ per pair), the only pairs the pair loop takes until
+  /// a particle has moved near_skin_ / 2 from x_at_near_ -- until then no other pair can touch.
+  /// Every pair not in it has a zero history, force and share (build_near() sets them: the pair
+  /// loop would, each step), so the results are those of the whole list, bit for bit. Built
+  /// anew after anything that sets the pairs or their history (near_valid_ false).
+  std::vector<PairRef> near_pairs_;
+  std::vector<std::uint8_t> near_in_;
+  std::vector<Vec3> x_at_near_;
+  double near_skin_ = 0.0;        // m
+  double max_near_disp2_ = 0.0;   // m2, largest squared displacement since the near list
+  bool near_valid_ = false;
+  std::uint64_t near_gen_ = 0;    // counts the near lists built
+  /// The near list from the positions now, if it is not valid or a particle has moved too far.
+  void update_near();
+  void build_near();
   /// The next step's positions and velocities after its first half kick and drift, computed by
   /// a step's last pass over the particles (the same operations as integrate_first_half(), one
   /// pass and one parallel region a step fewer; BENCHMARKS.md, "The next step's half kick
@@ -248,6 +270,7 @@ class Simulation {
     bool on = false;
     double dt = 0.0;         // s, the time step they were computed with
     double max_disp2 = 0.0;  // m2, max_disp2_ of the next step
+    double max_near_disp2 = 0.0;  // m2, max_near_disp2_ of the next step
     std::vector<Vec3> x, v, w;
   } ahead_;
   /// Whether every particle has the same material, radius, mass and inertia, bit for bit (set

@@ -3,7 +3,8 @@
 // SJKR cohesion and a rotating paddle mesh) with a small and a large fixed skin and with the
 // adaptive one (skin = 0) gives bitwise-identical positions, velocities, spins and paddle loads;
 // a state saved mid-run resumes to the same bits with the adaptive skin it was saved with, and
-// in a simulation of another, fixed skin.
+// in a simulation of another, fixed skin. So does the near list's skin (near_skin): the pairs it
+// leaves out are those that cannot touch, their history reset as the pair loop resets it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,16 +24,23 @@ struct Box {
 };
 
 /// 1,200 spheres in a 30 mm box, a 20 mm paddle at 200 rad/s (physics_util.hpp).
-Box make_box(double skin) {
+Box make_box(double skin, double near_skin = SimulationOptions{}.near_skin) {
   SimulationOptions opt;
   opt.threads = 1;
   opt.skin = skin;
+  opt.near_skin = near_skin;
   PaddleBox b =
       paddle_box(opt, 0.1 * dem::rayleigh_time(R_MIN, soft()), 0.03, 1200, 0.01, 200.0, 5);
   return {std::move(b.sim), b.paddle};
 }
 
 constexpr int STEPS = 2000;
+
+std::string state_of(const Simulation& sim) {
+  std::stringstream out;
+  sim.save_state(out);
+  return out.str();
+}
 
 }  // namespace
 
@@ -93,6 +101,56 @@ TEST(PhysicsSkin, AStateResumesWithItsSkinOrAnother) {
                    ") is not between 0 and the step " + std::to_string(STEPS / 2)),
             std::string::npos)
       << m;
+}
+
+// The pair loop takes only the near list's pairs: with its skin a tenth of the skin (the
+// default), a fiftieth (rebuilt most often) and the whole skin (every pair of the list), the
+// same positions, velocities, spins and paddle loads, and the same saved state -- which holds
+// every listed pair's history, so a pair left out with a history it should have lost shows.
+TEST(PhysicsSkin, TheNearListGivesTheBitsOfEveryListedPair) {
+  Box whole = make_box(0.0, 1.0);
+  whole.sim.run(STEPS);
+  for (double near : {0.1, 0.02}) {
+    SCOPED_TRACE(near);
+    Box b = make_box(0.0, near);
+    b.sim.run(STEPS);
+    EXPECT_TRUE(same_state(b.sim, whole.sim, whole.paddle));
+    EXPECT_TRUE(state_of(b.sim) == state_of(whole.sim));
+  }
+  for (double bad : {0.0, -0.1, 1.5}) {
+    Box b = make_box(0.0, bad);
+    const std::string m = error_of<InputError>([&] { b.sim.prepare(); });
+    EXPECT_NE(m.find("near_skin must be in (0, 1]"), std::string::npos) << m;
+  }
+}
+
+// Particles moved between steps (particles_mut(), invalidate()): a touching pair pulled apart by
+// a third of the skin stays listed but leaves the near list, its history from the contact.
+// The first step after resets it (the whole list does, as the pair no longer touches): the
+// same saved state as with every listed pair taken.
+TEST(PhysicsSkin, APairPulledApartBetweenStepsLosesItsHistory) {
+  const double skin = 0.5 * R_MIN;
+  auto pulled = [&](double near) {
+    Box b = make_box(skin, near);
+    b.sim.run(STEPS / 2);
+    int moved = 0;
+    for (const dem::ContactRecord& c : b.sim.contacts()) {
+      if (c.j < 0 || c.f_tangential == 0.0) continue;
+      auto& p = b.sim.particles_mut();
+      const Vec3 n = (p.x[c.j] - p.x[c.i]) / norm(p.x[c.j] - p.x[c.i]);
+      p.x[c.j] += n * (c.overlap + skin / 3.0);
+      b.sim.invalidate();
+      moved = c.j;
+      break;
+    }
+    EXPECT_GT(moved, 0) << "no touching pair with a tangential force";
+    b.sim.run(3);
+    return b;
+  };
+  Box whole = pulled(1.0);
+  Box near = pulled(0.1);
+  EXPECT_TRUE(same_state(near.sim, whole.sim, whole.paddle));
+  EXPECT_TRUE(state_of(near.sim) == state_of(whole.sim));
 }
 
 }  // namespace ft4dem::physics_test

@@ -15,6 +15,13 @@ struct Pair {
   bool operator==(const Pair& o) const = default;
 };
 
+/// A pair of a list the pair loop takes (Simulation's near list, its threads' lists): its
+/// particles i < j and its index k in the pair list (the per-pair arrays' index), so that the
+/// walk reads no second list.
+struct PairRef {
+  int i, j, k;
+};
+
 class CellGrid {
  public:
   /// Bins positions into cubic cells of at least `min_cell` (m) over [lo, hi]. Returns the index
