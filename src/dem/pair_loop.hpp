@@ -26,6 +26,7 @@ struct PairLoop {
   const Vec3* __restrict x;
   const Vec3* __restrict v;
   const Vec3* __restrict w;
+  const Pair* __restrict pairs;  ///< the pair list (Walk::pairs)
   const double* __restrict radius;
   const double* __restrict mass;
   const double* __restrict inertia;
@@ -62,11 +63,43 @@ enum class Put {
   j_in_place,  ///< into j's sum; i's share stored per pair (PairLoop::force, torque_i)
 };
 
-/// The pairs refs[0, count); `worst` = the largest overlap / smaller radius beyond near_limit.
-template <int W, class Law, bool Uniform, Put P>
+/// Which pairs pair_range takes.
+enum class Walk {
+  list,   ///< refs[0, count)
+  renew,  ///< refs[0, count), and those within near->skin of touching listed into `near`
+  pairs,  ///< the pair list itself, PairLoop::pairs[0, count) (refs is not read)
+};
+
+/// A walk that renews the near list (Simulation::start_near) also lists, in order, each pair it
+/// takes that is within `skin` of touching: into refs[0, count).
+struct NearOut {
+  PairRef* refs = nullptr;
+  int count = 0;
+  double skin = 0.0;  ///< m
+};
+
+/// The pairs refs[0, count) or pairs[0, count) (Walk); `worst` = the largest overlap / smaller
+/// radius beyond near_limit. With Walk::renew, also the near list of those pairs into `near`.
+template <int W, class Law, bool Uniform, Put P, Walk L>
 FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, const PairRef* __restrict refs,
-                              int count, double& worst) {
+                              int count, double& worst, NearOut* near) {
+  constexpr bool Renew = L == Walk::renew;
+  const Pair* __restrict pairs = a.pairs;
+  auto ref_at = [&](int q) -> PairRef {
+    if constexpr (L == Walk::pairs) return {pairs[q].i, pairs[q].j, q};
+    else return refs[q];
+  };
   const Vec3* __restrict x = a.x;
+  PairRef* __restrict near_refs = Renew ? near->refs : nullptr;
+  int near_count = 0;
+  const double near_skin = Renew ? near->skin : 0.0;
+  auto list_near = [&](const PairRef& r) {  // Renew: r into the near list if within its skin
+    const double ri = Uniform ? a.r_one : a.radius[r.i];
+    const double rj = Uniform ? a.r_one : a.radius[r.j];
+    const double reach = ri + rj + near_skin;
+    near_refs[near_count] = r;
+    near_count += norm2(x[r.i] - x[r.j]) < reach * reach;
+  };
   ContactHistory* __restrict history = a.history;
   Vec3* __restrict force = a.force;
   Vec3* __restrict torque_i = a.torque_i;
@@ -139,21 +172,24 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, const PairRef* 
     const lanes::Effective<W> lane_eff{lanes::broadcast<W>(eff.r_eff),
                                        lanes::broadcast<W>(eff.m_eff),
                                        lanes::broadcast<W>(eff.i_eff)};
-    PairRef group[W];
+    int group[W];  // the group's places in the walk (q): its pairs read again from there
     int filled = 0;
     for (int q = 0; q < count; ++q) {
-      const PairRef r = refs[q];
+      const PairRef r = ref_at(q);
+      if constexpr (Renew) list_near(r);
       if (!touching(r)) {
         gone(r.k);
         continue;
       }
-      group[filled++] = r;
+      group[filled++] = q;
       if (filled < W) continue;
       filled = 0;
-      int gi[W], gj[W];
+      int gi[W], gj[W], gk[W];
       for (int l = 0; l < W; ++l) {
-        gi[l] = group[l].i;
-        gj[l] = group[l].j;
+        const PairRef g = ref_at(group[l]);
+        gi[l] = g.i;
+        gj[l] = g.j;
+        gk[l] = g.k;
       }
       R ri, rj;
       lanes::Params<W> pp = lane_params;
@@ -182,32 +218,35 @@ FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, const PairRef* 
       const lanes::Point<W> cp = lanes::make_pair_contact<W>(
           e, d / dist, overlap, ri, rj, lanes::gather<W>(a.v, gi), lanes::gather<W>(a.w, gi),
           lanes::gather<W>(a.v, gj), lanes::gather<W>(a.w, gj), a.dt);
-      V shear = V::of([&](int l) -> const Vec3& { return history[group[l].k].shear; });
+      V shear = V::of([&](int l) -> const Vec3& { return history[gk[l]].shear; });
       const lanes::Output<W> out = lanes::apply<W>(law, pp, cp.state, shear);
       const V t_i = lanes::cross(cp.arm_i, out.force) + out.torque;
       const V t_j = lanes::cross(cp.arm_j, -out.force) - out.torque;
       for (int l = 0; l < W; ++l) {
-        const int k = group[l].k;
+        const int k = gk[l];
         history[k].shear = shear.lane(l);
         put(k, gi[l], gj[l], out.force.lane(l), t_i.lane(l), t_j.lane(l));
         fn[k] = out.f_normal[l];
         ft2[k] = out.f_tangential2[l];
       }
     }
-    for (int l = 0; l < filled; ++l) one(group[l]);
+    for (int l = 0; l < filled; ++l) one(ref_at(group[l]));
   } else {
     for (int q = 0; q < count; ++q) {
-      if (touching(refs[q])) one(refs[q]);
-      else gone(refs[q].k);
+      const PairRef r = ref_at(q);
+      if constexpr (Renew) list_near(r);
+      if (touching(r)) one(r);
+      else gone(r.k);
     }
   }
+  if constexpr (Renew) near->count = near_count;
 }
 
-/// pair_range<4, Law, Uniform, P> built for AVX2 (pair_loop_avx2.cpp); call it only where
+/// pair_range<4, Law, Uniform, P, L> built for AVX2 (pair_loop_avx2.cpp); call it only where
 /// has_avx2() and lanes::has_lanes<Law>.
-template <class Law, bool Uniform, Put P>
+template <class Law, bool Uniform, Put P, Walk L>
 void pair_range_avx2(const Law& law, const PairLoop& a, const PairRef* refs, int count,
-                     double& worst);
+                     double& worst, NearOut* near);
 
 /// Whether this processor has AVX2 (and the operating system saves its registers).
 bool has_avx2();

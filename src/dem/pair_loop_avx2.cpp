@@ -8,10 +8,10 @@
 
 namespace ft4dem::dem {
 
-template <class Law, bool Uniform, Put P>
+template <class Law, bool Uniform, Put P, Walk L>
 void pair_range_avx2(const Law& law, const PairLoop& a, const PairRef* refs, int count,
-                     double& worst) {
-  pair_range<4, Law, Uniform, P>(law, a, refs, count, worst);
+                     double& worst, NearOut* near) {
+  pair_range<4, Law, Uniform, P, L>(law, a, refs, count, worst, near);
 }
 
 template <class Law>
@@ -20,15 +20,20 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   wall_range<4, Law>(law, a, items, n, out);
 }
 
-#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT)                                                  \
-  template void pair_range_avx2<NAME, UNIFORM, PUT>(const NAME&, const PairLoop&,               \
-                                                    const PairRef*, int, double&);
+#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT, WALK)                                            \
+  template void pair_range_avx2<NAME, UNIFORM, PUT, WALK>(const NAME&, const PairLoop&,         \
+                                                          const PairRef*, int, double&,         \
+                                                          NearOut*);
+#define FT4DEM_AVX2_WALKS(NAME, UNIFORM)                                                       \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::list)                                   \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::renew)                                  \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::pairs)                                  \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::list)                                 \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::renew)
 #define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \
   using NAME = ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>;                   \
-  FT4DEM_AVX2_PAIRS(NAME, true, Put::in_place)                                                  \
-  FT4DEM_AVX2_PAIRS(NAME, true, Put::j_in_place)                                                \
-  FT4DEM_AVX2_PAIRS(NAME, false, Put::in_place)                                                 \
-  FT4DEM_AVX2_PAIRS(NAME, false, Put::j_in_place)                                               \
+  FT4DEM_AVX2_WALKS(NAME, true)                                                                 \
+  FT4DEM_AVX2_WALKS(NAME, false)                                                                \
   template void wall_range_avx2<NAME>(const NAME&, const PairLoop&, const WallItem*, int,        \
                                       WallResult*);
 FT4DEM_AVX2_LAW(LawNoneNone, RollingNone, CohesionNone)
@@ -36,6 +41,7 @@ FT4DEM_AVX2_LAW(LawNoneSjkr2, RollingNone, CohesionSjkr2)
 FT4DEM_AVX2_LAW(LawCdtNone, RollingCdt, CohesionNone)
 FT4DEM_AVX2_LAW(LawCdtSjkr2, RollingCdt, CohesionSjkr2)
 #undef FT4DEM_AVX2_LAW
+#undef FT4DEM_AVX2_WALKS
 #undef FT4DEM_AVX2_PAIRS
 
 }  // namespace ft4dem::dem

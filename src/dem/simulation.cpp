@@ -355,6 +355,9 @@ void Simulation::choose_law() {
   if (!(options_.near_skin > 0.0 && options_.near_skin <= 1.0))
     throw InputError("simulation: near_skin must be in (0, 1] (a fraction of the skin), not " +
                      fmt(options_.near_skin));
+  if (options_.near_list < -1 || options_.near_list > 1)
+    throw InputError("simulation: near_list must be -1 (never), 0 (automatic) or 1 (always), "
+                     "not " + std::to_string(options_.near_list));
   const bool lanes = visit_law(law_, [](const auto& l) {
     return lanes::has_lanes<std::decay_t<decltype(l)>>;
   });
@@ -424,46 +427,41 @@ bool Simulation::needs_rebuild() const {
   return false;
 }
 
-void Simulation::update_near() {
-  // A pair apart by more than near_skin_ when the list was built cannot touch while no particle
-  // has moved half of it (a hair less, for the rounding of the two tests).
-  const double half = 0.5 * near_skin_ * (1.0 - 1e-9);
-  if (near_valid_ && max_near_disp2_ < half * half) return;
-  build_near();
-}
-
-void Simulation::build_near() {
-  near_skin_ = options_.near_skin * skin_;
-  const std::size_t np = pairs_.size();
-  // A pair apart that was not in the last near list is reset already; after a change of the
-  // pairs or their history every pair apart is.
-  const bool all = !near_valid_ || near_in_.size() != np;
-  near_in_.resize(np);
-  near_pairs_.resize(np);
-  const bool shares = pair_force_.size() == np;
-  const Vec3* __restrict x = p_.x.data();
-  const double* __restrict r = p_.radius.data();
-  PairRef* __restrict out = near_pairs_.data();
-  std::uint8_t* __restrict in_near = near_in_.data();
-  std::size_t m = 0;
-  for (std::size_t k = 0; k < np; ++k) {
-    const int i = pairs_[k].i, j = pairs_[k].j;
-    const double reach = r[i] + r[j] + near_skin_;
-    const bool in = norm2(x[i] - x[j]) < reach * reach;
-    out[m] = {i, j, static_cast<int>(k)};
-    m += in;
-    if (!in && (all || in_near[k])) {  // apart: what the pair loop would set (`gone`)
-      pair_history_[k] = {};
-      pair_fn_[k] = pair_ft2_[k] = 0.0;
-      if (shares) pair_force_[k] = pair_torque_i_[k] = {};
-    }
-    in_near[k] = in;
+bool Simulation::start_near() {
+  // Near lists or not: as configured, or where the pairs a thread takes are many enough.
+  const bool on = options_.near_list == 0
+                      ? pairs_.size() >= NEAR_MIN_PAIRS_PER_THREAD * std::size_t(threads_)
+                      : options_.near_list > 0;
+  if (on != near_on_) {
+    near_on_ = on;
+    near_valid_ = false;
   }
-  near_pairs_.resize(m);
-  x_at_near_ = p_.x;
+  if (!near_on_) return false;
+  // A pair apart by more than near_skin_ when the list was made cannot touch while no particle
+  // has moved half of it (a hair less, for the rounding of the two tests); nor can a particle
+  // touch a fixed analytic wall it was further than near_skin_ from.
+  const double half = 0.5 * near_skin_ * (1.0 - 1e-9);
+  if (near_valid_ && max_near_disp2_ < half * half) return false;
+  near_skin_ = options_.near_skin * skin_;
+  x_at_near_.resize(p_.size());
+  wall_near_now_.resize(p_.size());
+  wall_now_.resize(p_.size());
   max_near_disp2_ = 0.0;
   near_valid_ = true;
   ++near_gen_;
+  return true;
+}
+
+void Simulation::near_particles(std::size_t first, std::size_t last) {
+  // Of the analytic walls near a particle at the rebuild, those within the near skin now; a
+  // particle near none of them and with no mesh candidate is not looked at.
+  for (std::size_t i = first; i < last; ++i) {
+    const std::uint32_t mask =
+        wall_near_[i] ? analytic_walls_within(i, p_.radius[i] + near_skin_, wall_near_[i]) : 0u;
+    wall_near_now_[i] = mask;
+    wall_now_[i] = wall_any_[i] && (mask != 0u || walls_.size() > 32 || has_mesh_candidates(i));
+    x_at_near_[i] = p_.x[i];
+  }
 }
 
 double Simulation::initial_skin() const {
@@ -654,40 +652,9 @@ void Simulation::rebuild() {
   for (auto [ch, c1] = my_chunks(thread_chunk_, nchunk); ch < c1; ++ch) {
     const std::size_t end = std::min(n, std::size_t(ch + 1) * FORCE_CHUNK);
     for (std::size_t i = std::size_t(ch) * FORCE_CHUNK; i < end; ++i) {
-      std::uint32_t mask = 0;
-      const double reach = p_.radius[i] + skin_;
-      for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
-        const Wall& w = walls_[k];
-        if (w.type == WallType::mesh) continue;
-        bool near = w.moves();
-        if (!near) {
-          const Vec3 xb = w.to_body(p_.x[i]);
-          switch (w.type) {
-            case WallType::plane:
-              near = plane_contact(w.point, w.normal, xb, reach).has_value();
-              break;
-            case WallType::disc:
-              near = disc_contact(w.point, w.normal, w.radius, xb, reach).has_value();
-              break;
-            case WallType::cylinder: {
-              // Radial distance to the wall bounds the distance to the wall and its rims from
-              // below for a particle inside the radius.
-              const Vec3 rel = xb - w.point;
-              const double rho = norm(rel - w.normal * dot(rel, w.normal));
-              near = w.radius - rho < reach;
-              break;
-            }
-            case WallType::mesh: break;
-          }
-        }
-        if (near) mask |= 1u << k;
-      }
+      const std::uint32_t mask = analytic_walls_within(i, p_.radius[i] + skin_, ~0u);
       wall_near_[i] = mask;
-      bool any = mask != 0u || walls_.size() > 32;
-      for (std::size_t k = 0; k < walls_.size() && !any; ++k)
-        any = walls_[k].type == WallType::mesh &&
-              mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1];
-      wall_any_[i] = any;
+      wall_any_[i] = mask != 0u || walls_.size() > 32 || has_mesh_candidates(i);
       x_at_build_[i] = p_.x[i];
     }
     if (costs) std::tie(pair_cost[ch + 1], particle_cost[ch + 1]) = chunk_cost(ch);
@@ -702,6 +669,45 @@ void Simulation::rebuild() {
     thread_chunk_.clear();
     thread_pair_chunk_.clear();
   }
+}
+
+std::uint32_t Simulation::analytic_walls_within(std::size_t i, double reach,
+                                                std::uint32_t of) const {
+  std::uint32_t mask = 0;
+  for (std::size_t k = 0; k < walls_.size() && k < 32; ++k) {
+    const Wall& w = walls_[k];
+    if (w.type == WallType::mesh || !(of >> k & 1u)) continue;
+    bool near = w.moves();
+    if (!near) {
+      const Vec3 xb = w.to_body(p_.x[i]);
+      switch (w.type) {
+        case WallType::plane:
+          near = plane_contact(w.point, w.normal, xb, reach).has_value();
+          break;
+        case WallType::disc:
+          near = disc_contact(w.point, w.normal, w.radius, xb, reach).has_value();
+          break;
+        case WallType::cylinder: {
+          // Radial distance to the wall bounds the distance to the wall and its rims from
+          // below for a particle inside the radius.
+          const Vec3 rel = xb - w.point;
+          const double rho = norm(rel - w.normal * dot(rel, w.normal));
+          near = w.radius - rho < reach;
+          break;
+        }
+        case WallType::mesh: break;
+      }
+    }
+    if (near) mask |= 1u << k;
+  }
+  return mask;
+}
+
+bool Simulation::has_mesh_candidates(std::size_t i) const {
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    if (walls_[k].type == WallType::mesh && mesh_cand_begin_[k][i] != mesh_cand_begin_[k][i + 1])
+      return true;
+  return false;
 }
 
 void Simulation::assign_wall_blocks() {
@@ -798,8 +804,8 @@ void Simulation::integrate_first_half() {
   const int nchunk = chunk_count(n);
   const double h = 0.5 * dt_;
   double max_d2 = 0.0;  // largest displacement since the last rebuild, for needs_rebuild()
-  double max_near_d2 = 0.0;  // and since the near list (update_near())
-  const Vec3* x_near = near_valid_ ? x_at_near_.data() : nullptr;
+  double max_near_d2 = 0.0;  // and since the near list (start_near())
+  const Vec3* x_near = near_on_ && near_valid_ ? x_at_near_.data() : nullptr;
   // A bed of one kind of sphere: h / m and h / I once (the same bits as per particle).
   const bool one_kind = uniform_.on;
   const double h_m = one_kind ? h / uniform_.mass : 0.0;
@@ -834,11 +840,11 @@ void Simulation::compute_forces(bool kick) {
   // taken only for overlaps beyond a hair less than the limit (the same diagnosis, bit for bit).
   double worst = 0.0;
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
-  update_near();
+  const bool renew = start_near();  // a new near list this step, made by the threads below
 
   // 1. Particle pairs: each pair once, its force and torques added to its particles' sums at
   //    once, in pair order (PairLoop::sum_f). Only the pairs of the near list: no other pair
-  //    can touch (update_near(); BENCHMARKS.md, "The near list"). One thread takes that list
+  //    can touch (start_near(); BENCHMARKS.md, "The near list"). One thread takes that list
   //    as it is. Two and more
   //    take the runs of chunks of thread_pair_chunk_; each adds only to its own run's particles
   //    (ThreadPairs): first the pairs from earlier runs into its run, then its own, and a
@@ -848,7 +854,7 @@ void Simulation::compute_forces(bool kick) {
   //    A bed of one kind of sphere (uniform_) takes its radius and PairEffective once: the same
   //    bits as per pair, four divisions and the partners' radius, mass and inertia fewer.
   //    The touching pairs are taken two or four at a time where the law allows (pair_loop.hpp).
-  PairLoop loop{p_.x.data(),        p_.v.data(),          p_.w.data(),
+  PairLoop loop{p_.x.data(),        p_.v.data(),          p_.w.data(),          pairs_.data(),
                 p_.radius.data(),   p_.mass.data(),       p_.inertia.data(),
                 p_.material.data(), pair_history_.data(),
                 pair_force_.data(), pair_torque_i_.data(), pair_fn_.data(),
@@ -869,20 +875,36 @@ void Simulation::compute_forces(bool kick) {
     thread_pairs_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   loop.sum_f = p_.f.data();
   loop.sum_t = p_.t.data();
-  auto pair_loop = [&]<bool Uniform, Put P>(const std::vector<PairRef>& refs,
-                                             double& worst_here) {
-    const int count = static_cast<int>(refs.size());
+  auto pair_loop = [&]<bool Uniform, Put P, Walk L>(const PairRef* refs, int count,
+                                                     double& worst_here, NearOut* near) {
     if constexpr (lanes::has_lanes<Law>) {
       if (width == 4)
-        return pair_range_avx2<Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
+        return pair_range_avx2<Law, Uniform, P, L>(law, loop, refs, count, worst_here, near);
       if (width == 2)
-        return pair_range<2, Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
+        return pair_range<2, Law, Uniform, P, L>(law, loop, refs, count, worst_here, near);
     }
-    pair_range<1, Law, Uniform, P>(law, loop, refs.data(), count, worst_here);
+    pair_range<1, Law, Uniform, P, L>(law, loop, refs, count, worst_here, near);
   };
-  auto pairs_of = [&]<Put P>(const std::vector<PairRef>& refs, double& worst_here) {
-    if (uniform_.on) pair_loop.template operator()<true, P>(refs, worst_here);
-    else pair_loop.template operator()<false, P>(refs, worst_here);
+  auto take = [&]<Put P, Walk L>(const PairRef* refs, std::size_t count, double& worst_here,
+                                 NearOut* out) {
+    const int c = static_cast<int>(count);
+    if (uniform_.on) pair_loop.template operator()<true, P, L>(refs, c, worst_here, out);
+    else pair_loop.template operator()<false, P, L>(refs, c, worst_here, out);
+  };
+  // The pairs of a list: its near list (`near`), or with `renew` all of `all`, making its near
+  // list, or all of `all` where there are no near lists or its own is not of this near_gen_.
+  auto pairs_of = [&]<Put P>(const std::vector<PairRef>& all, std::vector<PairRef>& near,
+                             std::uint64_t& near_gen, double& worst_here) {
+    if (renew) {
+      near.resize(all.size());
+      NearOut out{near.data(), 0, near_skin_};
+      take.template operator()<P, Walk::renew>(all.data(), all.size(), worst_here, &out);
+      near.resize(static_cast<std::size_t>(out.count));
+      near_gen = near_gen_;
+    } else {
+      const std::vector<PairRef>& list = near_on_ && near_gen == near_gen_ ? near : all;
+      take.template operator()<P, Walk::list>(list.data(), list.size(), worst_here, nullptr);
+    }
   };
 
   // 2. Per chunk of particles: on more than one thread add each particle's stored shares of
@@ -922,7 +944,8 @@ void Simulation::compute_forces(bool kick) {
   Vec3* __restrict ahead_w = ahead_.w.data();
   double max_d2 = 0.0;  // the next step's largest displacement since the last rebuild
   double max_near_d2 = 0.0;  // and since the near list
-  const Vec3* __restrict x_near = x_at_near_.data();
+  const Vec3* __restrict x_near = near_on_ ? x_at_near_.data() : nullptr;
+  const std::uint8_t* __restrict wall_call = near_on_ ? wall_now_.data() : wall_any_.data();
 #pragma omp parallel reduction(max : worst, bad, max_d2, max_near_d2) \
     if (nchunk >= PARALLEL_MIN_CHUNKS)
   {
@@ -934,15 +957,26 @@ void Simulation::compute_forces(bool kick) {
       p_.f[i] = one_kind ? weight : gravity_ * p_.mass[i];
       p_.t[i] = {};
     }
-    if (alone) {
-      pairs_of.template operator()<Put::in_place>(near_pairs_, worst);
+    if (renew) near_particles(first, last);
+    if (alone && !near_on_) {
+      take.template operator()<Put::in_place, Walk::pairs>(nullptr, pairs_.size(), worst,
+                                                           nullptr);
+    } else if (alone) {
+      if (all_pairs_gen_ != pairs_gen_) {
+        all_pairs_.resize(pairs_.size());
+        for (std::size_t k = 0; k < pairs_.size(); ++k)
+          all_pairs_[k] = {pairs_[k].i, pairs_[k].j, static_cast<int>(k)};
+        all_pairs_gen_ = pairs_gen_;
+        near_pairs_gen_ = ~std::uint64_t{0};
+      }
+      pairs_of.template operator()<Put::in_place>(all_pairs_, near_pairs_, near_pairs_gen_, worst);
     } else {
       ThreadPairs& tp = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
-      if (tp.pairs_gen != pairs_gen_ || tp.near_gen != near_gen_ || tp.first != first ||
-          tp.last != last)
+      if (tp.pairs_gen != pairs_gen_ || tp.first != first || tp.last != last)
         list_thread_pairs(tp, first, last);
-      pairs_of.template operator()<Put::j_in_place>(tp.cross_in, worst);
-      pairs_of.template operator()<Put::in_place>(tp.own, worst);
+      pairs_of.template operator()<Put::j_in_place>(tp.cross_in_all, tp.cross_in,
+                                                    tp.cross_in_gen, worst);
+      pairs_of.template operator()<Put::in_place>(tp.own_all, tp.own, tp.own_gen, worst);
     }
     // Every pair is added or its share stored before any particle's sum is completed.
 #pragma omp barrier
@@ -964,7 +998,7 @@ void Simulation::compute_forces(bool kick) {
           p_.t[i] = t;
         }
         // Most particles of a bed are near no wall and hold no wall contact: no call for them.
-        if (nw && (wall_any_[i] || wall_slot_count_[i] > 0))
+        if (nw && (wall_call[i] || wall_slot_count_[i] > 0))
           find_wall_contacts(static_cast<int>(i), items, near_limit, worst);
       }
       const int nitems = static_cast<int>(items.size());
@@ -1010,7 +1044,7 @@ void Simulation::compute_forces(bool kick) {
         ahead_w[i] = w + p_.t[i] * h_ii;
         ahead_x[i] = x_next;
         max_d2 = std::max(max_d2, norm2(x_next - x_at_build_[i]));
-        max_near_d2 = std::max(max_near_d2, norm2(x_next - x_near[i]));
+        if (x_near) max_near_d2 = std::max(max_near_d2, norm2(x_next - x_near[i]));
       }
     }
   }
@@ -1033,31 +1067,31 @@ void Simulation::compute_forces(bool kick) {
 }
 
 void Simulation::list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size_t last) {
-  tp.cross_in.clear();
-  tp.own.clear();
+  tp.cross_in_all.clear();
+  tp.own_all.clear();
   for (std::size_t p = first; p < last; ++p) {
     // Its pairs as j from earlier runs: the first of its pairs as j (jref_ is in pair order).
     for (int r = jref_begin_[p]; r < jref_begin_[p + 1]; ++r) {
       const int k = jref_[r];
       if (static_cast<std::size_t>(pairs_[k].i) >= first) break;
-      if (near_in_[k]) tp.cross_in.push_back({pairs_[k].i, static_cast<int>(p), k});
+      tp.cross_in_all.push_back({pairs_[k].i, static_cast<int>(p), k});
     }
     int end = pair_begin_[p + 1];
     while (end > pair_begin_[p] && static_cast<std::size_t>(pairs_[end - 1].j) >= last) --end;
     own_end_[p] = end;
     for (int k = pair_begin_[p]; k < end; ++k)
-      if (near_in_[k]) tp.own.push_back({static_cast<int>(p), pairs_[k].j, k});
+      tp.own_all.push_back({static_cast<int>(p), pairs_[k].j, k});
   }
   tp.pairs_gen = pairs_gen_;
-  tp.near_gen = near_gen_;
   tp.first = first;
   tp.last = last;
+  tp.cross_in_gen = tp.own_gen = ~std::uint64_t{0};  // no near lists of these lists yet
 }
 
 void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double near_limit,
                                     double& worst) {
-  // Called only for a particle that may touch a wall or holds a wall contact (wall_any_).
-  const std::uint32_t near = wall_near_[i];
+  // Called only for a particle that may touch a wall or holds a wall contact (wall_now_).
+  const std::uint32_t near = near_on_ ? wall_near_now_[i] : wall_near_[i];
   const std::size_t nw = walls_.size();
   // Per-thread scratch, reused: fixed arrays of MAX_WALL_CONTACTS here were zeroed on every
   // call (1.5 kB; BENCHMARKS.md, "Levers").
@@ -1219,13 +1253,13 @@ std::size_t Simulation::memory_bytes() const {
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
   s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(own_end_) +
        b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_) +
-       b(near_pairs_) + b(near_in_) + b(x_at_near_);
+       b(all_pairs_) + b(near_pairs_) + b(x_at_near_);
   s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
   for (const ThreadPairs& tp : thread_pairs_) s += b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
   s += b(wall_slots_) + b(wall_slots_next_) + b(wall_slot_begin_) + b(wall_slot_count_) +
-       b(chunk_loads_) + b(wall_near_) + b(wall_any_);
+       b(chunk_loads_) + b(wall_near_) + b(wall_any_) + b(wall_near_now_) + b(wall_now_);
   s += grid_.memory_bytes();
   return s;
 }

@@ -38,11 +38,14 @@ struct SimulationOptions {
   /// processor allows (4 with AVX2, else 2), or 1, 2 or 4 (4 without AVX2 is 2). The same bits
   /// for every choice (tests/physics/lanes_test.cpp).
   int pair_lanes = 0;
-  /// The near list's skin, a fraction of the skin (Simulation::build_near): the pair loop takes
+  /// The near list's skin, a fraction of the skin (Simulation::start_near): the pair loop takes
   /// only the pairs that were within it of touching, until a particle has moved half of it.
   /// 1 = every pair of the list. The same bits for every choice; 0.1 is the fastest of 0.07 to
   /// 0.2 on the FT4 beds (BENCHMARKS.md, "The near list").
   double near_skin = 0.1;
+  /// Near lists: 0 = automatic (where a thread takes at least NEAR_MIN_PAIRS_PER_THREAD pairs),
+  /// 1 = always, -1 = never (every pair of the list each step). The same bits for every choice.
+  int near_list = 0;
 };
 
 /// One contact, for output.
@@ -106,6 +109,10 @@ class Simulation {
   long neighbor_builds() const { return builds_; }
   /// The skin an adaptive run starts with, and its bounds, as fractions of the smallest radius.
   static constexpr double SKIN_START = 0.5, SKIN_MIN = 0.02, SKIN_MAX = 1.0;
+  /// Near lists are taken (SimulationOptions::near_list = 0) where a thread takes at least this
+  /// many pairs: below it, the pairs' arrays are in the core's cache and a pair apart costs less
+  /// than the near lists do (BENCHMARKS.md, "The near list").
+  static constexpr std::size_t NEAR_MIN_PAIRS_PER_THREAD = 10000;
   /// Pairs in the neighbour list (within cut-off plus skin at the last rebuild).
   std::size_t pair_count() const { return pairs_.size(); }
   /// Bytes held by the engine's per-particle and per-pair arrays (capacities), walls excluded.
@@ -237,30 +244,38 @@ class Simulation {
   /// Kept while the pairs and the run stay the same.
   struct ThreadPairs {
     std::uint64_t pairs_gen = ~std::uint64_t{0};
-    std::uint64_t near_gen = ~std::uint64_t{0};
     std::size_t first = 0, last = 0;
-    std::vector<PairRef> cross_in, own;
+    std::vector<PairRef> cross_in_all, own_all;  // every pair
+    std::vector<PairRef> cross_in, own;          // their near lists, of near_gen_ ...
+    std::uint64_t cross_in_gen = ~std::uint64_t{0}, own_gen = ~std::uint64_t{0};  // ... these
   };
   std::vector<ThreadPairs> thread_pairs_;
   std::vector<int> own_end_;
   void list_thread_pairs(ThreadPairs& tp, std::size_t first, std::size_t last);
   std::vector<Vec3> x_at_build_;
-  /// The near list: the pairs of the list that were within near_skin_ of touching when it was
-  /// built (near_pairs_, ascending; near_in_ per pair), the only pairs the pair loop takes until
-  /// a particle has moved near_skin_ / 2 from x_at_near_ -- until then no other pair can touch.
-  /// Every pair not in it has a zero history, force and share (build_near() sets them: the pair
-  /// loop would, each step), so the results are those of the whole list, bit for bit. Built
-  /// anew after anything that sets the pairs or their history (near_valid_ false).
-  std::vector<PairRef> near_pairs_;
-  std::vector<std::uint8_t> near_in_;
+  /// The near lists: the pairs of the list that were within near_skin_ of touching when they
+  /// were made, the only pairs the pair loop takes until a particle has moved near_skin_ / 2
+  /// from x_at_near_ -- until then no other pair can touch. They are made by a step's pair loop
+  /// that takes every pair (start_near(); pair_range's Renew), which resets every pair apart as
+  /// it always does: a pair left out has no history, force or share, as it would if it were
+  /// taken each step -- the results of the whole list, bit for bit. One thread's lists:
+  /// all_pairs_ (the whole list) and near_pairs_; each thread's: ThreadPairs. Made anew after
+  /// anything that sets the pairs or their history (near_valid_ false).
+  std::vector<PairRef> all_pairs_, near_pairs_;
+  std::uint64_t all_pairs_gen_ = ~std::uint64_t{0};   // pairs_gen_ of all_pairs_
+  std::uint64_t near_pairs_gen_ = ~std::uint64_t{0};  // near_gen_ of near_pairs_
   std::vector<Vec3> x_at_near_;
   double near_skin_ = 0.0;        // m
-  double max_near_disp2_ = 0.0;   // m2, largest squared displacement since the near list
+  double max_near_disp2_ = 0.0;   // m2, largest squared displacement since the near lists
   bool near_valid_ = false;
-  std::uint64_t near_gen_ = 0;    // counts the near lists built
-  /// The near list from the positions now, if it is not valid or a particle has moved too far.
-  void update_near();
-  void build_near();
+  bool near_on_ = false;          // near lists taken (SimulationOptions::near_list)
+  std::uint64_t near_gen_ = 0;    // counts the near lists made
+  /// Whether this step makes new near lists (they are not valid, or a particle has moved half
+  /// the near skin): then sets them up; the step's threads make them (near_particles() for
+  /// their particles, the pair loop for their pairs).
+  bool start_near();
+  /// Particles [first, last): their positions and near walls for the near lists.
+  void near_particles(std::size_t first, std::size_t last);
   /// The next step's positions and velocities after its first half kick and drift, computed by
   /// a step's last pass over the particles (the same operations as integrate_first_half(), one
   /// pass and one parallel region a step fewer; BENCHMARKS.md, "The next step's half kick
@@ -314,6 +329,12 @@ class Simulation {
   void take_wall_slots(std::vector<WallSlot> in_use);
   std::vector<std::uint32_t> wall_near_;  // per particle: bit k = analytic wall k may touch
   std::vector<std::uint8_t> wall_any_;    // per particle: may touch any wall (rebuild())
+  /// The same until the next near list (near_particles()): analytic walls within the near skin.
+  std::vector<std::uint32_t> wall_near_now_;
+  std::vector<std::uint8_t> wall_now_;
+  /// Bit k: analytic wall k (of those in `of`) within `reach` of particle i, or moving.
+  std::uint32_t analytic_walls_within(std::size_t i, double reach, std::uint32_t of) const;
+  bool has_mesh_candidates(std::size_t i) const;
 
   std::vector<WallLoad> chunk_loads_;
   // Chunks of FORCE_CHUNK particles each thread of the step's loops takes: thread t takes

@@ -20,9 +20,10 @@ struct Snapshot {
   std::vector<Vec3> f, t;  // the particles' last forces and torques (jammed() only)
 };
 
-Snapshot settle(int threads) {
+Snapshot settle(int threads, int near_list = 0) {
   SimulationOptions opt;
   opt.threads = threads;
+  opt.near_list = near_list;
   // 5000 spheres (> the 4096 below which loops run serially) in a 46 mm box, the paddle 30 mm.
   PaddleBox b = paddle_box(opt, 0.1 * dem::rayleigh_time(1e-3, soft()), 0.046, 5000, 0.015,
                            100.0, 11);
@@ -40,13 +41,14 @@ bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 // cohesion and a rotating paddle mesh) gives bitwise-identical positions, velocities, spins
 // and paddle loads with 1 and 2 OpenMP threads.
 // Three threads too: the step's loops split the particles into one contiguous run of chunks per
-// thread by estimated cost, and an uneven split must not change a bit either.
+// thread by estimated cost, and an uneven split must not change a bit either. And with near
+// lists (each thread makes its own) and without, whatever the automatic rule would choose.
 TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
   const int saved = omp_get_max_threads();
-  const Snapshot one = settle(1);
-  for (int threads : {2, 3}) {
-    SCOPED_TRACE(threads);
-    const Snapshot many = settle(threads);
+  const Snapshot one = settle(1, -1);
+  for (auto [threads, near_list] : {std::pair{1, 1}, {2, 0}, {2, 1}, {3, -1}, {3, 1}}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads, near_list " + std::to_string(near_list));
+    const Snapshot many = settle(threads, near_list);
     EXPECT_TRUE(bitwise_equal(one.x, many.x));
     EXPECT_TRUE(bitwise_equal(one.v, many.v));
     EXPECT_TRUE(bitwise_equal(one.w, many.w));
@@ -65,9 +67,10 @@ TEST(PhysicsDeterminism, OneTwoAndThreeThreadsBitwiseIdentical) {
 // pairs across two runs last, in that order (PairLoop::sum_f): the same bits. (The settling box
 // above has few contacts in its 150 steps: it passed with the old gather's order reversed; this
 // one failed.)
-Snapshot jammed(int threads, Vec3 gravity, int then_threads = 0) {
+Snapshot jammed(int threads, Vec3 gravity, int then_threads = 0, int near_list = -1) {
   SimulationOptions opt;
   opt.threads = threads;
+  opt.near_list = near_list;
   Simulation sim = make_sim(2e-7, gravity, opt, 0.05);
   const int m = sim.add_material(soft());
   sim.set_interaction(m, m, interaction(0.5, 0.5, 0.1, "cdt", 1e4));
@@ -103,9 +106,9 @@ TEST(PhysicsDeterminism, AJammedBedIsBitwiseTheSameOnOneTwoAndThreeThreads) {
   // any thread count (without it -0.0 on one thread).
   for (const Vec3 g : {Vec3{0, 0, -9.81}, Vec3{-0.0, -0.0, -9.81}}) {
     const Snapshot one = jammed(1, g);
-    for (int threads : {2, 3}) {
-      SCOPED_TRACE(threads);
-      const Snapshot many = jammed(threads, g);
+    for (auto [threads, near_list] : {std::pair{2, -1}, {3, -1}, {1, 1}, {2, 1}, {3, 1}}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads, near_list " + std::to_string(near_list));
+      const Snapshot many = jammed(threads, g, 0, near_list);
       EXPECT_TRUE(bitwise_equal(one.x, many.x));
       EXPECT_TRUE(bitwise_equal(one.v, many.v));
       EXPECT_TRUE(bitwise_equal(one.w, many.w));
@@ -124,9 +127,11 @@ TEST(PhysicsDeterminism, AThreadCountChangedBetweenStepsKeepsTheBits) {
   const int saved = omp_get_max_threads();
   const Vec3 g{0, 0, -9.81};
   const Snapshot one = jammed(1, g);
-  for (auto [first, then] : {std::pair{1, 2}, std::pair{2, 1}, std::pair{1, 3}}) {
-    SCOPED_TRACE(std::to_string(first) + " then " + std::to_string(then));
-    const Snapshot changed = jammed(first, g, then);
+  for (auto [first, then] : {std::pair{1, 2}, std::pair{2, 1}, std::pair{1, 3}})
+  for (int near_list : {-1, 1}) {
+    SCOPED_TRACE(std::to_string(first) + " then " + std::to_string(then) + ", near_list " +
+                 std::to_string(near_list));
+    const Snapshot changed = jammed(first, g, then, near_list);
     EXPECT_TRUE(bitwise_equal(one.x, changed.x));
     EXPECT_TRUE(bitwise_equal(one.v, changed.v));
     EXPECT_TRUE(bitwise_equal(one.f, changed.f));

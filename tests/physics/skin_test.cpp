@@ -24,11 +24,12 @@ struct Box {
 };
 
 /// 1,200 spheres in a 30 mm box, a 20 mm paddle at 200 rad/s (physics_util.hpp).
-Box make_box(double skin, double near_skin = SimulationOptions{}.near_skin) {
+Box make_box(double skin, double near_skin = SimulationOptions{}.near_skin, int near_list = 0) {
   SimulationOptions opt;
   opt.threads = 1;
   opt.skin = skin;
   opt.near_skin = near_skin;
+  opt.near_list = near_list;
   PaddleBox b =
       paddle_box(opt, 0.1 * dem::rayleigh_time(R_MIN, soft()), 0.03, 1200, 0.01, 200.0, 5);
   return {std::move(b.sim), b.paddle};
@@ -104,15 +105,19 @@ TEST(PhysicsSkin, AStateResumesWithItsSkinOrAnother) {
 }
 
 // The pair loop takes only the near list's pairs: with its skin a tenth of the skin (the
-// default), a fiftieth (rebuilt most often) and the whole skin (every pair of the list), the
-// same positions, velocities, spins and paddle loads, and the same saved state -- which holds
-// every listed pair's history, so a pair left out with a history it should have lost shows.
+// default), a fiftieth (made most often) and the whole skin, the same positions, velocities,
+// spins and paddle loads as with every pair of the list taken each step (near_list = -1, as
+// this bed of ~4,000 pairs is taken by default), and the same saved state -- which holds every
+// listed pair's history, so a pair left out with a history it should have lost shows.
 TEST(PhysicsSkin, TheNearListGivesTheBitsOfEveryListedPair) {
-  Box whole = make_box(0.0, 1.0);
+  Box whole = make_box(0.0, 0.1, -1);
   whole.sim.run(STEPS);
-  for (double near : {0.1, 0.02}) {
+  Box automatic = make_box(0.0);
+  automatic.sim.run(STEPS);
+  EXPECT_TRUE(state_of(automatic.sim) == state_of(whole.sim));
+  for (double near : {0.1, 0.02, 1.0}) {
     SCOPED_TRACE(near);
-    Box b = make_box(0.0, near);
+    Box b = make_box(0.0, near, 1);
     b.sim.run(STEPS);
     EXPECT_TRUE(same_state(b.sim, whole.sim, whole.paddle));
     EXPECT_TRUE(state_of(b.sim) == state_of(whole.sim));
@@ -122,6 +127,11 @@ TEST(PhysicsSkin, TheNearListGivesTheBitsOfEveryListedPair) {
     const std::string m = error_of<InputError>([&] { b.sim.prepare(); });
     EXPECT_NE(m.find("near_skin must be in (0, 1]"), std::string::npos) << m;
   }
+  Box b = make_box(0.0, 0.1, 2);
+  const std::string m = error_of<InputError>([&] { b.sim.prepare(); });
+  EXPECT_NE(m.find("near_list must be -1 (never), 0 (automatic) or 1 (always), not 2"),
+            std::string::npos)
+      << m;
 }
 
 // Particles moved between steps (particles_mut(), invalidate()): a touching pair pulled apart by
@@ -130,8 +140,8 @@ TEST(PhysicsSkin, TheNearListGivesTheBitsOfEveryListedPair) {
 // same saved state as with every listed pair taken.
 TEST(PhysicsSkin, APairPulledApartBetweenStepsLosesItsHistory) {
   const double skin = 0.5 * R_MIN;
-  auto pulled = [&](double near) {
-    Box b = make_box(skin, near);
+  auto pulled = [&](int near_list) {
+    Box b = make_box(skin, 0.1, near_list);
     b.sim.run(STEPS / 2);
     int moved = 0;
     for (const dem::ContactRecord& c : b.sim.contacts()) {
@@ -147,8 +157,8 @@ TEST(PhysicsSkin, APairPulledApartBetweenStepsLosesItsHistory) {
     b.sim.run(3);
     return b;
   };
-  Box whole = pulled(1.0);
-  Box near = pulled(0.1);
+  Box whole = pulled(-1);
+  Box near = pulled(1);
   EXPECT_TRUE(same_state(near.sim, whole.sim, whole.paddle));
   EXPECT_TRUE(state_of(near.sim) == state_of(whole.sim));
 }
