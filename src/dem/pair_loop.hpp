@@ -1,9 +1,9 @@
 #pragma once
 /// Phase 1 of the force computation (Simulation::compute_forces): each particle pair of a list
-/// of pairs (PairRef: the two particles and the pair's index in the pair list), once: its normal and
-/// tangential force stored per pair, its force and torques added to its two particles' sums at
-/// once (Put::in_place), or to j's with i's share stored per pair for i's thread to add later
-/// (Put::j_in_place), in the pairs' order (PairLoop::sum_f). With W > 1 and a
+/// (Walk: the pair list, or a list of PairRef -- the two particles and the pair's index), once:
+/// its normal and tangential force stored per pair, its force and torques added to its two
+/// particles' sums at once (Put::in_place), or to j's with i's share stored per pair for i's
+/// thread to add later (Put::j_in_place), in the pairs' order (PairLoop::sum_f). With W > 1 and a
 /// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
 /// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
 /// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp

@@ -843,9 +843,9 @@ void Simulation::compute_forces(bool kick) {
   const bool renew = start_near();  // a new near list this step, made by the threads below
 
   // 1. Particle pairs: each pair once, its force and torques added to its particles' sums at
-  //    once, in pair order (PairLoop::sum_f). Only the pairs of the near list: no other pair
-  //    can touch (start_near(); BENCHMARKS.md, "The near list"). One thread takes that list
-  //    as it is. Two and more
+  //    once, in pair order (PairLoop::sum_f). Where there are near lists, only their pairs:
+  //    no other pair can touch (start_near(); BENCHMARKS.md, "The near list"). One thread takes
+  //    its list as it is. Two and more
   //    take the runs of chunks of thread_pair_chunk_; each adds only to its own run's particles
   //    (ThreadPairs): first the pairs from earlier runs into its run, then its own, and a
   //    particle's pairs into later runs are added last, from their stored shares, in the
