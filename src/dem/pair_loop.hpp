@@ -65,9 +65,10 @@ enum class Put {
 
 /// Which pairs pair_range takes.
 enum class Walk {
-  list,   ///< refs[0, count)
-  renew,  ///< refs[0, count), and those within near->skin of touching listed into `near`
-  pairs,  ///< the pair list itself, PairLoop::pairs[0, count) (refs is not read)
+  list,         ///< refs[0, count)
+  renew,        ///< refs[0, count), and those within near->skin of touching listed into `near`
+  pairs,        ///< the pair list itself, PairLoop::pairs[0, count) (refs is not read)
+  pairs_renew,  ///< the pair list itself, and its near list into `near`
 };
 
 /// A walk that renews the near list (Simulation::start_near) also lists, in order, each pair it
@@ -79,14 +80,14 @@ struct NearOut {
 };
 
 /// The pairs refs[0, count) or pairs[0, count) (Walk); `worst` = the largest overlap / smaller
-/// radius beyond near_limit. With Walk::renew, also the near list of those pairs into `near`.
+/// radius beyond near_limit. With Walk::renew or pairs_renew, also their near list into `near`.
 template <int W, class Law, bool Uniform, Put P, Walk L>
 FT4DEM_KERNEL void pair_range(const Law& law, const PairLoop& a, const PairRef* __restrict refs,
                               int count, double& worst, NearOut* near) {
-  constexpr bool Renew = L == Walk::renew;
+  constexpr bool Renew = L == Walk::renew || L == Walk::pairs_renew;
   const Pair* __restrict pairs = a.pairs;
   auto ref_at = [&](int q) -> PairRef {
-    if constexpr (L == Walk::pairs) return {pairs[q].i, pairs[q].j, q};
+    if constexpr (L == Walk::pairs || L == Walk::pairs_renew) return {pairs[q].i, pairs[q].j, q};
     else return refs[q];
   };
   const Vec3* __restrict x = a.x;

@@ -28,6 +28,7 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::list)                                   \
   FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::renew)                                  \
   FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::pairs)                                  \
+  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::pairs_renew)                            \
   FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::list)                                 \
   FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::renew)
 #define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \

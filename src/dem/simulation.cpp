@@ -958,18 +958,19 @@ void Simulation::compute_forces(bool kick) {
       p_.t[i] = {};
     }
     if (renew) near_particles(first, last);
-    if (alone && !near_on_) {
+    if (alone && renew) {  // the pair list itself, making its near list
+      near_pairs_.resize(pairs_.size());
+      NearOut out{near_pairs_.data(), 0, near_skin_};
+      take.template operator()<Put::in_place, Walk::pairs_renew>(nullptr, pairs_.size(), worst,
+                                                                 &out);
+      near_pairs_.resize(static_cast<std::size_t>(out.count));
+      near_pairs_gen_ = near_gen_;
+    } else if (alone && near_on_ && near_pairs_gen_ == near_gen_) {
+      take.template operator()<Put::in_place, Walk::list>(near_pairs_.data(), near_pairs_.size(),
+                                                          worst, nullptr);
+    } else if (alone) {  // no near list, or not of these pairs: the pair list itself
       take.template operator()<Put::in_place, Walk::pairs>(nullptr, pairs_.size(), worst,
                                                            nullptr);
-    } else if (alone) {
-      if (all_pairs_gen_ != pairs_gen_) {
-        all_pairs_.resize(pairs_.size());
-        for (std::size_t k = 0; k < pairs_.size(); ++k)
-          all_pairs_[k] = {pairs_[k].i, pairs_[k].j, static_cast<int>(k)};
-        all_pairs_gen_ = pairs_gen_;
-        near_pairs_gen_ = ~std::uint64_t{0};
-      }
-      pairs_of.template operator()<Put::in_place>(all_pairs_, near_pairs_, near_pairs_gen_, worst);
     } else {
       ThreadPairs& tp = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
       if (tp.pairs_gen != pairs_gen_ || tp.first != first || tp.last != last)
@@ -1253,9 +1254,10 @@ std::size_t Simulation::memory_bytes() const {
                   b(p_.x) + b(p_.v) + b(p_.w) + b(p_.f) + b(p_.t);
   s += b(pairs_) + b(pair_history_) + b(pair_force_) + b(pair_torque_i_) + b(own_end_) +
        b(pair_fn_) + b(pair_ft2_) + b(pair_begin_) + b(jref_begin_) + b(jref_) + b(x_at_build_) +
-       b(all_pairs_) + b(near_pairs_) + b(x_at_near_);
+       b(near_pairs_) + b(x_at_near_);
   s += b(ahead_.x) + b(ahead_.v) + b(ahead_.w);
-  for (const ThreadPairs& tp : thread_pairs_) s += b(tp.cross_in) + b(tp.own);
+  for (const ThreadPairs& tp : thread_pairs_)
+    s += b(tp.cross_in_all) + b(tp.own_all) + b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
   s += b(wall_slots_) + b(wall_slots_next_) + b(wall_slot_begin_) + b(wall_slot_count_) +

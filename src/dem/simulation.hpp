@@ -256,13 +256,12 @@ class Simulation {
   /// The near lists: the pairs of the list that were within near_skin_ of touching when they
   /// were made, the only pairs the pair loop takes until a particle has moved near_skin_ / 2
   /// from x_at_near_ -- until then no other pair can touch. They are made by a step's pair loop
-  /// that takes every pair (start_near(); pair_range's Renew), which resets every pair apart as
-  /// it always does: a pair left out has no history, force or share, as it would if it were
-  /// taken each step -- the results of the whole list, bit for bit. One thread's lists:
-  /// all_pairs_ (the whole list) and near_pairs_; each thread's: ThreadPairs. Made anew after
+  /// that takes every pair (start_near(); pair_range's Walk::renew and pairs_renew), which
+  /// resets every pair apart as it always does: a pair left out has no history, force or share,
+  /// as it would if it were taken each step -- the results of the whole list, bit for bit. One
+  /// thread's near list: near_pairs_ (of pairs_); each thread's: ThreadPairs. Made anew after
   /// anything that sets the pairs or their history (near_valid_ false).
-  std::vector<PairRef> all_pairs_, near_pairs_;
-  std::uint64_t all_pairs_gen_ = ~std::uint64_t{0};   // pairs_gen_ of all_pairs_
+  std::vector<PairRef> near_pairs_;
   std::uint64_t near_pairs_gen_ = ~std::uint64_t{0};  // near_gen_ of near_pairs_
   std::vector<Vec3> x_at_near_;
   double near_skin_ = 0.0;        // m
