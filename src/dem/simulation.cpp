@@ -428,24 +428,52 @@ bool Simulation::needs_rebuild() const {
 }
 
 bool Simulation::start_near() {
-  // Near lists or not: as configured, or where the pairs a thread takes are many enough.
-  const bool on = options_.near_list == 0
-                      ? pairs_.size() >= NEAR_MIN_PAIRS_PER_THREAD * std::size_t(threads_)
-                      : options_.near_list > 0;
-  if (on != near_on_) {
+  // Near lists of pairs: as configured, or where the pairs a thread takes are many enough.
+  // Near lists of the walls on their own (automatic only): where a mesh has many candidates
+  // a particle (mesh_dense_, MESH_NEAR_MIN_CANDIDATES).
+  bool mesh = false;
+  for (std::uint8_t dense : mesh_dense_) mesh |= dense != 0;
+  const bool pairs_on = options_.near_list == 0
+                            ? pairs_.size() >= NEAR_MIN_PAIRS_PER_THREAD * std::size_t(threads_)
+                            : options_.near_list > 0;
+  const bool on = pairs_on || (options_.near_list == 0 && mesh);
+  if (on != near_on_ || pairs_on != near_pairs_on_) {
     near_on_ = on;
+    near_pairs_on_ = pairs_on;
     near_valid_ = false;
   }
   if (!near_on_) return false;
   // A pair apart by more than near_skin_ when the list was made cannot touch while no particle
-  // has moved half of it (a hair less, for the rounding of the two tests); nor can a particle
-  // touch a fixed analytic wall it was further than near_skin_ from.
-  const double half = 0.5 * near_skin_ * (1.0 - 1e-9);
-  if (near_valid_ && max_near_disp2_ < half * half) return false;
+  // has moved half of it; a particle further than near_skin_ from a fixed analytic wall cannot
+  // touch it while it has moved less than near_skin_, nor a mesh triangle while its move and
+  // the mesh's -- its origin's and its turn times its reach, as for a rebuild -- add up to
+  // less (a hair less each, for the rounding of the tests).
+  const double reach = near_skin_ * (1.0 - 1e-9);
+  const double moved = std::sqrt(max_near_disp2_);
+  bool valid = near_valid_ && (near_pairs_on_ ? 2.0 * moved < reach : moved < reach);
+  for (std::size_t k = 0; k < walls_.size() && valid; ++k) {
+    const Wall& w = walls_[k];
+    if (!mesh_thin_[k]) continue;
+    const double wall_d = norm(w.origin - wall_origin_at_near_[k]) +
+                          std::fabs(w.angle - wall_angle_at_near_[k]) * w.mesh_reach;
+    valid = moved + wall_d < reach;
+  }
+  if (valid) return false;
   near_skin_ = options_.near_skin * skin_;
   x_at_near_.resize(p_.size());
   wall_near_now_.resize(p_.size());
   wall_now_.resize(p_.size());
+  wall_origin_at_near_.resize(walls_.size());
+  wall_angle_at_near_.resize(walls_.size());
+  mesh_near_count_.resize(walls_.size());
+  mesh_thin_.assign(walls_.size(), 0);
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    wall_origin_at_near_[k] = walls_[k].origin;
+    wall_angle_at_near_[k] = walls_[k].angle;
+    mesh_thin_[k] = walls_[k].type == WallType::mesh &&
+                    (options_.near_list > 0 || (k < mesh_dense_.size() && mesh_dense_[k]));
+    mesh_near_count_[k].resize(mesh_thin_[k] ? p_.size() : 0);
+  }
   max_near_disp2_ = 0.0;
   near_valid_ = true;
   ++near_gen_;
@@ -453,13 +481,41 @@ bool Simulation::start_near() {
 }
 
 void Simulation::near_particles(std::size_t first, std::size_t last) {
-  // Of the analytic walls near a particle at the rebuild, those within the near skin now; a
-  // particle near none of them and with no mesh candidate is not looked at.
+  // Of the analytic walls near a particle at the rebuild, those within the near skin now; of
+  // its mesh candidates, those within the near skin now, put first in its span. A particle near
+  // none of them is not looked at.
   for (std::size_t i = first; i < last; ++i) {
+    const double r = p_.radius[i];
     const std::uint32_t mask =
-        wall_near_[i] ? analytic_walls_within(i, p_.radius[i] + near_skin_, wall_near_[i]) : 0u;
+        wall_near_[i] ? analytic_walls_within(i, r + near_skin_, wall_near_[i]) : 0u;
+    bool mesh = false;
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      const Wall& w = walls_[k];
+      if (w.type != WallType::mesh) continue;
+      const int b = mesh_cand_begin_[k][i], e = mesh_cand_begin_[k][i + 1];
+      if (!mesh_thin_[k]) {
+        mesh |= e > b;
+        continue;
+      }
+      int* cand = mesh_cand_[k].data();
+      int kept = b;
+      if (b < e) {
+        const Vec3 xb = w.to_body(p_.x[i]);
+        const double reach = r + near_skin_;
+        const MeshGrid::Probe probe = MeshGrid::probe(xb, reach);
+        for (int c = b; c < e; ++c) {
+          const int t = cand[c];
+          if (!w.grid.may_touch(t, probe)) continue;
+          const Vec3 q = closest_point_on_triangle(xb, w.mesh.vertex(t, 0), w.mesh.vertex(t, 1),
+                                                   w.mesh.vertex(t, 2));
+          if (norm2(xb - q) < reach * reach) std::swap(cand[kept++], cand[c]);
+        }
+      }
+      mesh_near_count_[k][i] = kept - b;
+      mesh |= kept > b;
+    }
     wall_near_now_[i] = mask;
-    wall_now_[i] = wall_any_[i] && (mask != 0u || walls_.size() > 32 || has_mesh_candidates(i));
+    wall_now_[i] = wall_any_[i] && (mask != 0u || walls_.size() > 32 || mesh);
     x_at_near_[i] = p_.x[i];
   }
 }
@@ -618,16 +674,22 @@ void Simulation::rebuild() {
       }
     }
   }
+  mesh_dense_.assign(walls_.size(), 0);
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     if (walls_[k].type != WallType::mesh) continue;
     auto& begin = mesh_cand_begin_[k];
     auto& cands = mesh_cand_[k];
     begin.assign(1, 0);
     begin.reserve(n + 1);
+    std::size_t holders = 0;
     for (int ch = 0; ch < nchunk_mesh; ++ch) {
-      for (int c : counts[k][ch]) begin.push_back(begin.back() + c);
+      for (int c : counts[k][ch]) {
+        begin.push_back(begin.back() + c);
+        holders += c > 0;
+      }
       cands.insert(cands.end(), items[k][ch].begin(), items[k][ch].end());
     }
+    mesh_dense_[k] = cands.size() >= MESH_NEAR_MIN_CANDIDATES * holders && holders > 0;
   }
   // Per particle, by the threads' runs of chunks of the step's loops: at two threads a particle's
   // data is in the cache of the core that stepped it, and read by the other core it cost ~220 ns
@@ -840,7 +902,8 @@ void Simulation::compute_forces(bool kick) {
   // taken only for overlaps beyond a hair less than the limit (the same diagnosis, bit for bit).
   double worst = 0.0;
   const double near_limit = options_.max_overlap_fraction * (1.0 - 1e-9);
-  const bool renew = start_near();  // a new near list this step, made by the threads below
+  const bool renew = start_near();  // new near lists this step, made by the threads below
+  const bool renew_pairs = renew && near_pairs_on_;
 
   // 1. Particle pairs: each pair once, its force and torques added to its particles' sums at
   //    once, in pair order (PairLoop::sum_f). Where there are near lists, only their pairs:
@@ -895,14 +958,14 @@ void Simulation::compute_forces(bool kick) {
   // list, or all of `all` where there are no near lists or its own is not of this near_gen_.
   auto pairs_of = [&]<Put P>(const std::vector<PairRef>& all, std::vector<PairRef>& near,
                              std::uint64_t& near_gen, double& worst_here) {
-    if (renew) {
+    if (renew_pairs) {
       near.resize(all.size());
       NearOut out{near.data(), 0, near_skin_};
       take.template operator()<P, Walk::renew>(all.data(), all.size(), worst_here, &out);
       near.resize(static_cast<std::size_t>(out.count));
       near_gen = near_gen_;
     } else {
-      const std::vector<PairRef>& list = near_on_ && near_gen == near_gen_ ? near : all;
+      const std::vector<PairRef>& list = near_pairs_on_ && near_gen == near_gen_ ? near : all;
       take.template operator()<P, Walk::list>(list.data(), list.size(), worst_here, nullptr);
     }
   };
@@ -958,14 +1021,14 @@ void Simulation::compute_forces(bool kick) {
       p_.t[i] = {};
     }
     if (renew) near_particles(first, last);
-    if (alone && renew) {  // the pair list itself, making its near list
+    if (alone && renew_pairs) {  // the pair list itself, making its near list
       near_pairs_.resize(pairs_.size());
       NearOut out{near_pairs_.data(), 0, near_skin_};
       take.template operator()<Put::in_place, Walk::pairs_renew>(nullptr, pairs_.size(), worst,
                                                                  &out);
       near_pairs_.resize(static_cast<std::size_t>(out.count));
       near_pairs_gen_ = near_gen_;
-    } else if (alone && near_on_ && near_pairs_gen_ == near_gen_) {
+    } else if (alone && near_pairs_on_ && near_pairs_gen_ == near_gen_) {
       take.template operator()<Put::in_place, Walk::list>(near_pairs_.data(), near_pairs_.size(),
                                                           worst, nullptr);
     } else if (alone) {  // no near list, or not of these pairs: the pair list itself
@@ -1114,8 +1177,10 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
   };
   for (std::size_t k = 0; k < nw; ++k) {
     const Wall& w = walls_[k];
+    int mesh_count = 0;
     if (w.type == WallType::mesh) {
-      if (mesh_cand_begin_[k][i] == mesh_cand_begin_[k][i + 1]) continue;  // before its frame
+      mesh_count = mesh_candidates_now(k, static_cast<std::size_t>(i));
+      if (mesh_count == 0) continue;  // before its frame
     } else if (k < 32 && !(near >> k & 1u)) {
       continue;
     }
@@ -1131,8 +1196,7 @@ void Simulation::find_wall_contacts(int i, std::vector<WallItem>& items, double 
         const auto& begin = mesh_cand_begin_[k];
         mesh_hits.clear();
         mesh_contacts(w.mesh, mesh_cand_[k].data() + begin[i],
-                      static_cast<std::size_t>(begin[i + 1] - begin[i]), xb, r, mesh_hits,
-                      &w.grid);
+                      static_cast<std::size_t>(mesh_count), xb, r, mesh_hits, &w.grid);
         for (const MeshContact& m : mesh_hits)
           push(static_cast<int>(k), m.point, w.to_world(m.point), w.dir_to_world(m.normal),
                m.overlap);
@@ -1260,6 +1324,8 @@ std::size_t Simulation::memory_bytes() const {
     s += b(tp.cross_in_all) + b(tp.own_all) + b(tp.cross_in) + b(tp.own);
   for (const auto& v : mesh_cand_begin_) s += b(v);
   for (const auto& v : mesh_cand_) s += b(v);
+  for (const auto& v : mesh_near_count_) s += b(v);
+  s += b(mesh_dense_) + b(mesh_thin_);
   s += b(wall_slots_) + b(wall_slots_next_) + b(wall_slot_begin_) + b(wall_slot_count_) +
        b(chunk_loads_) + b(wall_near_) + b(wall_any_) + b(wall_near_now_) + b(wall_now_);
   s += grid_.memory_bytes();

@@ -38,13 +38,17 @@ struct SimulationOptions {
   /// processor allows (4 with AVX2, else 2), or 1, 2 or 4 (4 without AVX2 is 2). The same bits
   /// for every choice (tests/physics/lanes_test.cpp).
   int pair_lanes = 0;
-  /// The near list's skin, a fraction of the skin (Simulation::start_near): the pair loop takes
-  /// only the pairs that were within it of touching, until a particle has moved half of it.
-  /// 1 = every pair of the list. The same bits for every choice; 0.1 is the fastest of 0.07 to
-  /// 0.2 on the FT4 beds (BENCHMARKS.md, "The near list").
+  /// The near lists' skin, a fraction of the skin (Simulation::start_near): the pair loop takes
+  /// only the pairs that were within it of touching, until a particle has moved half of it, and
+  /// the wall loop only the walls and mesh triangles within it. 1 = every pair of the list. The
+  /// same bits for every choice; 0.1 is the fastest of 0.07 to 0.2 on the FT4 beds
+  /// (BENCHMARKS.md, "The near list") and as fast as 0.2 for the walls alone (BENCHMARKS.md,
+  /// "Near lists of the mesh").
   double near_skin = 0.1;
-  /// Near lists: 0 = automatic (where a thread takes at least NEAR_MIN_PAIRS_PER_THREAD pairs),
-  /// 1 = always, -1 = never (every pair of the list each step). The same bits for every choice.
+  /// Near lists: 0 = automatic (of the pairs where a thread takes at least
+  /// NEAR_MIN_PAIRS_PER_THREAD pairs; of the walls alone -- analytic walls and mesh candidates
+  /// -- where there is a mesh), 1 = always (pairs and walls), -1 = never (every pair of the list
+  /// and every wall candidate each step). The same bits for every choice.
   int near_list = 0;
 };
 
@@ -113,6 +117,16 @@ class Simulation {
   /// many pairs: below it, the pairs' arrays are in the core's cache and a pair apart costs less
   /// than the near lists do (BENCHMARKS.md, "The near list").
   static constexpr std::size_t NEAR_MIN_PAIRS_PER_THREAD = 10000;
+  /// A mesh's candidates are thinned by near lists (SimulationOptions::near_list = 0) where it
+  /// has at least this many per particle that has any: the reference STL blade's 37 gained
+  /// 1.08x, the coarse blade's 8 lost 1.01x (BENCHMARKS.md, "Near lists of the mesh").
+  static constexpr std::size_t MESH_NEAR_MIN_CANDIDATES = 16;
+  /// Whether the near lists thin a mesh's candidates now (SimulationOptions::near_list).
+  bool mesh_near_lists() const {
+    bool any = false;
+    for (std::uint8_t t : mesh_thin_) any |= t != 0;
+    return near_on_ && any;
+  }
   /// Pairs in the neighbour list (within cut-off plus skin at the last rebuild).
   std::size_t pair_count() const { return pairs_.size(); }
   /// Bytes held by the engine's per-particle and per-pair arrays (capacities), walls excluded.
@@ -261,20 +275,43 @@ class Simulation {
   /// as it would if it were taken each step -- the results of the whole list, bit for bit. One
   /// thread's near list: near_pairs_ (of pairs_); each thread's: ThreadPairs. Made anew after
   /// anything that sets the pairs or their history (near_valid_ false).
+  /// The same for the walls: of each particle's analytic walls and mesh candidates, those
+  /// within near_skin_ when the lists were made (wall_near_now_, mesh_near_count_), the only
+  /// ones tested until the particle could have reached another -- a particle has moved
+  /// near_skin_ from x_at_near_, or, for a mesh, that displacement and the mesh's own
+  /// (wall_origin_at_near_, wall_angle_at_near_) add up to near_skin_. Made by near_particles().
+  /// Near lists are kept (near_on_) where the pair loop takes them (near_pairs_on_) or, on their
+  /// own, for the walls where there is a mesh (SimulationOptions::near_list = 0).
   std::vector<PairRef> near_pairs_;
   std::uint64_t near_pairs_gen_ = ~std::uint64_t{0};  // near_gen_ of near_pairs_
   std::vector<Vec3> x_at_near_;
   double near_skin_ = 0.0;        // m
   double max_near_disp2_ = 0.0;   // m2, largest squared displacement since the near lists
   bool near_valid_ = false;
-  bool near_on_ = false;          // near lists taken (SimulationOptions::near_list)
+  bool near_on_ = false;          // near lists kept: positions tracked, walls' lists made
+  bool near_pairs_on_ = false;    // and the pair loop takes near lists of pairs
   std::uint64_t near_gen_ = 0;    // counts the near lists made
-  /// Whether this step makes new near lists (they are not valid, or a particle has moved half
-  /// the near skin): then sets them up; the step's threads make them (near_particles() for
-  /// their particles, the pair loop for their pairs).
+  std::vector<Vec3> wall_origin_at_near_;
+  std::vector<double> wall_angle_at_near_;
+  /// Per mesh wall, per particle: its first mesh_near_count_[k][i] candidates (of its span of
+  /// mesh_cand_[k], partitioned in place: a contact's bits do not depend on the candidates'
+  /// order, mesh_contacts() sorts what it finds) are those within near_skin_ of it.
+  std::vector<std::vector<int>> mesh_near_count_;
+  /// Whether this step makes new near lists (they are not valid, or a particle or a mesh may
+  /// have come within reach of what they left out): then sets them up; the step's threads make
+  /// them (near_particles() for their particles, the pair loop for their pairs).
   bool start_near();
-  /// Particles [first, last): their positions and near walls for the near lists.
+  /// Particles [first, last): their positions, near walls and near mesh candidates.
   void near_particles(std::size_t first, std::size_t last);
+  /// Per wall: a mesh with at least MESH_NEAR_MIN_CANDIDATES candidates a particle that has
+  /// any, at the last rebuild (its near lists are made where near_list = 0), and a mesh whose
+  /// candidates the near lists thin now.
+  std::vector<std::uint8_t> mesh_dense_, mesh_thin_;
+  /// Particle i's mesh candidates of wall k that the force loop tests (near lists or all).
+  int mesh_candidates_now(std::size_t k, std::size_t i) const {
+    const int all = mesh_cand_begin_[k][i + 1] - mesh_cand_begin_[k][i];
+    return near_on_ && mesh_thin_[k] ? mesh_near_count_[k][i] : all;
+  }
   /// The next step's positions and velocities after its first half kick and drift, computed by
   /// a step's last pass over the particles (the same operations as integrate_first_half(), one
   /// pass and one parallel region a step fewer; BENCHMARKS.md, "The next step's half kick

@@ -190,6 +190,8 @@ struct PaddleBox {
 struct PaddleBoxSpheres {
   double r_lo = 0.8e-3, r_hi = 1.0e-3;  ///< m
   bool twin_material_for_first = false;
+  /// Each face of the paddle as divisions x divisions quads (1: two triangles a face).
+  int paddle_divisions = 1;
 };
 
 inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int count,
@@ -218,9 +220,33 @@ inline PaddleBox paddle_box(SimulationOptions opt, double dt, double side, int c
         {(k & 1) ? half : -half, (k & 2) ? 0.0022 : -0.0022, (k & 4) ? 0.008 : 0.003});
   const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                        {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
-    paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
+  const int d = spheres.paddle_divisions;
+  if (d == 1) {
+    for (const auto& f : q) {
+      paddle.mesh.triangles.push_back({f[0], f[1], f[2]});
+      paddle.mesh.triangles.push_back({f[0], f[2], f[3]});
+    }
+  } else {
+    const std::vector<Vec3> corner = paddle.mesh.vertices;
+    paddle.mesh.vertices.clear();
+    for (const auto& f : q) {
+      const Vec3 &a = corner[f[0]], &b = corner[f[1]], &c = corner[f[2]], &e = corner[f[3]];
+      const int base = static_cast<int>(paddle.mesh.vertices.size());
+      for (int v = 0; v <= d; ++v)
+        for (int u = 0; u <= d; ++u) {
+          const double s = double(u) / d, t = double(v) / d;
+          paddle.mesh.vertices.push_back(a * ((1 - s) * (1 - t)) + b * (s * (1 - t)) +
+                                         c * (s * t) + e * ((1 - s) * t));
+        }
+      for (int v = 0; v < d; ++v)
+        for (int u = 0; u < d; ++u) {
+          const int p00 = base + v * (d + 1) + u, p10 = p00 + 1, p01 = p00 + d + 1,
+                    p11 = p01 + 1;
+          paddle.mesh.triangles.push_back({p00, p10, p11});
+          paddle.mesh.triangles.push_back({p00, p11, p01});
+        }
+    }
+    paddle.mesh.weld(1e-12);
   }
   paddle.grid = dem::MeshGrid(paddle.mesh, 2e-3);
   paddle.motion.origin0 = {side / 2, side / 2, 0};

@@ -24,14 +24,17 @@ struct Box {
 };
 
 /// 1,200 spheres in a 30 mm box, a 20 mm paddle at 200 rad/s (physics_util.hpp).
-Box make_box(double skin, double near_skin = SimulationOptions{}.near_skin, int near_list = 0) {
+Box make_box(double skin, double near_skin = SimulationOptions{}.near_skin, int near_list = 0,
+             int threads = 1, int paddle_divisions = 1) {
   SimulationOptions opt;
-  opt.threads = 1;
+  opt.threads = threads;
   opt.skin = skin;
   opt.near_skin = near_skin;
   opt.near_list = near_list;
-  PaddleBox b =
-      paddle_box(opt, 0.1 * dem::rayleigh_time(R_MIN, soft()), 0.03, 1200, 0.01, 200.0, 5);
+  PaddleBoxSpheres spheres;
+  spheres.paddle_divisions = paddle_divisions;
+  PaddleBox b = paddle_box(opt, 0.1 * dem::rayleigh_time(R_MIN, soft()), 0.03, 1200, 0.01,
+                           200.0, 5, spheres);
   return {std::move(b.sim), b.paddle};
 }
 
@@ -132,6 +135,38 @@ TEST(PhysicsSkin, TheNearListGivesTheBitsOfEveryListedPair) {
   EXPECT_NE(m.find("near_list must be -1 (never), 0 (automatic) or 1 (always), not 2"),
             std::string::npos)
       << m;
+}
+
+// The paddle, its faces of 16 x 16 quads (3,072 triangles, more than MESH_NEAR_MIN_CANDIDATES
+// a particle near it), turns at 200 rad/s (its tips at 2 m/s) through ~4,000 pairs: by default
+// (near_list = 0) near lists of the walls only -- each particle's mesh candidates within the
+// near skin, until its move and the paddle's could reach another -- and the same bits as every
+// candidate tested each step (near_list = -1), on 1, 2 and 3 threads (each thread makes its
+// particles' lists), with the near skin a tenth of the skin and a fiftieth (made most often),
+// and with near lists of the pairs too (near_list = 1).
+TEST(PhysicsSkin, TheMeshNearListGivesTheBitsOfEveryCandidate) {
+  constexpr int DIVISIONS = 16;
+  Box whole = make_box(0.0, 0.1, -1, 1, DIVISIONS);
+  whole.sim.run(STEPS);
+  EXPECT_GT(norm(whole.sim.wall_load(whole.paddle).torque), 0.0) << "the paddle must touch";
+  const std::string expected = state_of(whole.sim);
+  EXPECT_FALSE(whole.sim.mesh_near_lists());
+  Box coarse = make_box(0.0);  // 12 triangles: fewer candidates than the rule asks
+  coarse.sim.run(10);
+  EXPECT_FALSE(coarse.sim.mesh_near_lists());
+  for (int threads : {1, 2, 3}) {
+    for (double near : {0.1, 0.02}) {
+      for (int near_list : {0, 1}) {
+        SCOPED_TRACE(testing::Message() << threads << " threads, near skin " << near
+                                        << ", near_list " << near_list);
+        Box b = make_box(0.0, near, near_list, threads, DIVISIONS);
+        b.sim.run(STEPS);
+        EXPECT_TRUE(b.sim.mesh_near_lists());
+        EXPECT_TRUE(same_state(b.sim, whole.sim, whole.paddle));
+        EXPECT_TRUE(state_of(b.sim) == expected);
+      }
+    }
+  }
 }
 
 // Particles moved between steps (particles_mut(), invalidate()): a touching pair pulled apart by
