@@ -1,6 +1,7 @@
 # All sources under src/dem/ (recursively) form ft4dem_dem.
 file(GLOB_RECURSE FT4DEM_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM FT4DEM_DEM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pair_loop_avx2.cpp)
+list(REMOVE_ITEM FT4DEM_DEM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pair_loop_avx2.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/pair_loop_avx512.cpp)
 # The pair loop at four lanes, built for AVX2 (no FMA) and taken only on processors that have it
 # (pair_loop.hpp). Its object must define no function but its own: a shared inline function
 # built for AVX2 there could be the copy the linker keeps for everyone (the test
@@ -8,7 +9,14 @@ list(REMOVE_ITEM FT4DEM_DEM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pair_loop_avx2.c
 add_library(ft4dem_dem_avx2 OBJECT pair_loop_avx2.cpp)
 target_link_libraries(ft4dem_dem_avx2 PRIVATE ft4dem_core ft4dem_io ft4dem_warnings)
 target_compile_options(ft4dem_dem_avx2 PRIVATE -mavx2 -mno-fma -fno-math-errno)
-add_library(ft4dem_dem STATIC ${FT4DEM_DEM_SOURCES} $<TARGET_OBJECTS:ft4dem_dem_avx2>)
+# The pair loop at eight lanes, built for AVX-512 F the same way (the same test checks it); the
+# contraction of a multiply and an add is off as well as FMA.
+add_library(ft4dem_dem_avx512 OBJECT pair_loop_avx512.cpp)
+target_link_libraries(ft4dem_dem_avx512 PRIVATE ft4dem_core ft4dem_io ft4dem_warnings)
+target_compile_options(ft4dem_dem_avx512 PRIVATE -mavx2 -mavx512f -mno-fma -ffp-contract=off
+                                                 -fno-math-errno)
+add_library(ft4dem_dem STATIC ${FT4DEM_DEM_SOURCES} $<TARGET_OBJECTS:ft4dem_dem_avx2>
+                              $<TARGET_OBJECTS:ft4dem_dem_avx512>)
 target_link_libraries(ft4dem_dem PUBLIC ft4dem_core ft4dem_io OpenMP::OpenMP_CXX)
 # sqrt as one instruction, without the branch that sets errno for a negative argument (the
 # engine never reads errno): IEEE sqrt is exactly rounded either way, so results do not change,

@@ -7,7 +7,8 @@
 /// law that has a lane form (contact/pair_lanes.hpp) the touching pairs are taken W at a time,
 /// each group's law in lanes; the last, incomplete group and every pair with W = 1 one at a
 /// time -- the same bits (tests/physics/lanes_test.cpp). W = 4 is built in pair_loop_avx2.cpp
-/// for processors with AVX2 (pair_range_avx2).
+/// for processors with AVX2 (pair_range_avx2), W = 8 in pair_loop_avx512.cpp for those with
+/// AVX-512 (pair_range_avx512).
 #include <algorithm>
 #include <cmath>
 
@@ -249,7 +250,15 @@ template <class Law, bool Uniform, Put P, Walk L>
 void pair_range_avx2(const Law& law, const PairLoop& a, const PairRef* refs, int count,
                      double& worst, NearOut* near);
 
+/// pair_range<8, Law, Uniform, P, L> built for AVX-512 (pair_loop_avx512.cpp); call it only
+/// where has_avx512() and lanes::has_lanes<Law>.
+template <class Law, bool Uniform, Put P, Walk L>
+void pair_range_avx512(const Law& law, const PairLoop& a, const PairRef* refs, int count,
+                       double& worst, NearOut* near);
+
 /// Whether this processor has AVX2 (and the operating system saves its registers).
 bool has_avx2();
+/// Whether this processor has AVX-512 F (and the operating system saves its registers).
+bool has_avx512();
 
 }  // namespace ft4dem::dem

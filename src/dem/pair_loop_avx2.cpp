@@ -20,29 +20,18 @@ void wall_range_avx2(const Law& law, const PairLoop& a, const WallItem* items, i
   wall_range<4, Law>(law, a, items, n, out);
 }
 
-#define FT4DEM_AVX2_PAIRS(NAME, UNIFORM, PUT, WALK)                                            \
-  template void pair_range_avx2<NAME, UNIFORM, PUT, WALK>(const NAME&, const PairLoop&,         \
-                                                          const PairRef*, int, double&,         \
-                                                          NearOut*);
-#define FT4DEM_AVX2_WALKS(NAME, UNIFORM)                                                       \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::list)                                   \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::renew)                                  \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::pairs)                                  \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::in_place, Walk::pairs_renew)                            \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::list)                                 \
-  FT4DEM_AVX2_PAIRS(NAME, UNIFORM, Put::j_in_place, Walk::renew)
-#define FT4DEM_AVX2_LAW(NAME, ROLLING, COHESION)                                                \
-  using NAME = ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>;                   \
-  FT4DEM_AVX2_WALKS(NAME, true)                                                                 \
-  FT4DEM_AVX2_WALKS(NAME, false)                                                                \
-  template void wall_range_avx2<NAME>(const NAME&, const PairLoop&, const WallItem*, int,        \
-                                      WallResult*);
-FT4DEM_AVX2_LAW(LawNoneNone, RollingNone, CohesionNone)
-FT4DEM_AVX2_LAW(LawNoneSjkr2, RollingNone, CohesionSjkr2)
-FT4DEM_AVX2_LAW(LawCdtNone, RollingCdt, CohesionNone)
-FT4DEM_AVX2_LAW(LawCdtSjkr2, RollingCdt, CohesionSjkr2)
-#undef FT4DEM_AVX2_LAW
-#undef FT4DEM_AVX2_WALKS
-#undef FT4DEM_AVX2_PAIRS
+#define FT4DEM_ISA_PAIRS pair_range_avx2
+#include "dem/pair_loop_instances.inc"
+#undef FT4DEM_ISA_PAIRS
+
+#define FT4DEM_AVX2_WALLS(ROLLING, COHESION)                                                    \
+  template void wall_range_avx2<ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>>( \
+      const ContactLaw<NormalHertz, TangentialMindlin, ROLLING, COHESION>&, const PairLoop&,     \
+      const WallItem*, int, WallResult*);
+FT4DEM_AVX2_WALLS(RollingNone, CohesionNone)
+FT4DEM_AVX2_WALLS(RollingNone, CohesionSjkr2)
+FT4DEM_AVX2_WALLS(RollingCdt, CohesionNone)
+FT4DEM_AVX2_WALLS(RollingCdt, CohesionSjkr2)
+#undef FT4DEM_AVX2_WALLS
 
 }  // namespace ft4dem::dem

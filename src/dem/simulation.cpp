@@ -80,6 +80,11 @@ bool has_avx2() {
   return yes;
 }
 
+bool has_avx512() {  // libgcc sets the feature only where the OS saves the ZMM registers
+  static const bool yes = __builtin_cpu_supports("avx512f") && has_avx2();
+  return yes;
+}
+
 void Simulation::choose_threads() {
   // As configured, or by automatic_threads(). Results do not depend on the choice.
   threads_ = options_.threads > 0
@@ -350,8 +355,9 @@ void Simulation::choose_law() {
   law_ = law();
   force_fn_ = visit_law(law_, [](const auto& l) { return force_fn_for(l); });
   const int asked = options_.pair_lanes;
-  if (asked != 0 && asked != 1 && asked != 2 && asked != 4)
-    throw InputError("simulation: pair_lanes must be 0, 1, 2 or 4, not " + std::to_string(asked));
+  if (asked != 0 && asked != 1 && asked != 2 && asked != 4 && asked != 8)
+    throw InputError("simulation: pair_lanes must be 0, 1, 2, 4 or 8, not " +
+                     std::to_string(asked));
   if (!(options_.near_skin > 0.0 && options_.near_skin <= 1.0))
     throw InputError("simulation: near_skin must be in (0, 1] (a fraction of the skin), not " +
                      fmt(options_.near_skin));
@@ -361,7 +367,8 @@ void Simulation::choose_law() {
   const bool lanes = visit_law(law_, [](const auto& l) {
     return lanes::has_lanes<std::decay_t<decltype(l)>>;
   });
-  pair_width_ = !lanes ? 1 : asked == 0 ? 4 : asked;
+  pair_width_ = !lanes ? 1 : asked == 0 ? 8 : asked;
+  if (pair_width_ == 8 && !has_avx512()) pair_width_ = 4;
   if (pair_width_ == 4 && !has_avx2()) pair_width_ = 2;
 }
 
@@ -941,6 +948,8 @@ void Simulation::compute_forces(bool kick) {
   auto pair_loop = [&]<bool Uniform, Put P, Walk L>(const PairRef* refs, int count,
                                                      double& worst_here, NearOut* near) {
     if constexpr (lanes::has_lanes<Law>) {
+      if (width == 8)
+        return pair_range_avx512<Law, Uniform, P, L>(law, loop, refs, count, worst_here, near);
       if (width == 4)
         return pair_range_avx2<Law, Uniform, P, L>(law, loop, refs, count, worst_here, near);
       if (width == 2)
@@ -983,7 +992,7 @@ void Simulation::compute_forces(bool kick) {
   chunk_loads_.assign(static_cast<std::size_t>(nchunk) * nw, {});
   auto wall_law = [&](const WallItem* items, int count, WallResult* out) {
     if constexpr (lanes::has_lanes<Law>) {
-      if (width == 4) return wall_range_avx2<Law>(law, loop, items, count, out);
+      if (width >= 4) return wall_range_avx2<Law>(law, loop, items, count, out);
       if (width == 2) return wall_range<2, Law>(law, loop, items, count, out);
     }
     wall_range<1, Law>(law, loop, items, count, out);

@@ -35,8 +35,9 @@ struct SimulationOptions {
   int threads = 0;
   /// How many touching pairs the pair loop, and how many wall contacts the wall law, computes
   /// at once where the law has a lane form (pair_loop.hpp, wall_loop.hpp): 0 = the most this
-  /// processor allows (4 with AVX2, else 2), or 1, 2 or 4 (4 without AVX2 is 2). The same bits
-  /// for every choice (tests/physics/lanes_test.cpp).
+  /// processor allows (8 with AVX-512, 4 with AVX2, else 2), or 1, 2, 4 or 8 (8 without AVX-512
+  /// is 4, 4 without AVX2 is 2; the wall law takes at most 4). The same bits for every choice
+  /// (tests/physics/lanes_test.cpp).
   int pair_lanes = 0;
   /// The near lists' skin, a fraction of the skin (Simulation::start_near): the pair loop takes
   /// only the pairs that were within it of touching, until a particle has moved half of it, and
@@ -234,7 +235,7 @@ class Simulation {
   bool initialized_ = false;
   int threads_ = 1;
   ForceFn force_fn_ = nullptr;
-  int pair_width_ = 1;  // pairs (and wall contacts) taken at once (choose_law(): pair_lanes, AVX2)
+  int pair_width_ = 1;  // pairs (and wall contacts, at most 4) taken at once (choose_law())
   LawChoice law_;  // chosen at initialisation; compute_forces<Law> reads its models from here
 
   // Neighbour state.

@@ -9,5 +9,6 @@ target_compile_definitions(test_physics PRIVATE
   FT4DEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_physics DISCOVERY_TIMEOUT 60)
 add_test(NAME DemBuild.Avx2ObjectDefinesOnlyItsOwnFunctions
-  COMMAND ${CMAKE_COMMAND} -DOBJECTS=$<TARGET_OBJECTS:ft4dem_dem_avx2>
+  COMMAND ${CMAKE_COMMAND}
+          "-DOBJECTS=$<TARGET_OBJECTS:ft4dem_dem_avx2>;$<TARGET_OBJECTS:ft4dem_dem_avx512>"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_avx2_symbols.cmake)

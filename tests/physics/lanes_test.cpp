@@ -284,8 +284,9 @@ TEST(PhysicsLanes, EveryLawWithALaneFormGivesTheScalarBitsInEachLane) {
       }
 }
 
-TEST(PhysicsLanes, ASimulationGivesTheSameBitsOnePairAtATimeTwoAndFour) {
+TEST(PhysicsLanes, ASimulationGivesTheSameBitsOnePairAtATimeTwoFourAndEight) {
   if (!dem::has_avx2()) std::cout << "this processor has no AVX2: four lanes run as two\n";
+  if (!dem::has_avx512()) std::cout << "this processor has no AVX-512: eight lanes run as four\n";
   // The law's options one at a time (paddle_box's law: hertz, mindlin, cdt, sjkr2).
   for (int option = 0; option < 5; ++option)
     for (bool one_radius : {true, false}) {
@@ -310,7 +311,7 @@ TEST(PhysicsLanes, ASimulationGivesTheSameBitsOnePairAtATimeTwoAndFour) {
       PaddleBox scalar = make(1);
       EXPECT_GT(scalar.sim.contacts().size(), option == 0 ? 50u : 10u)
           << "the spheres must touch one another";
-      for (int lanes : {2, 4}) {
+      for (int lanes : {2, 4, 8}) {
         SCOPED_TRACE(std::to_string(lanes) + " lanes");
         PaddleBox b = make(lanes);
         EXPECT_TRUE(same_state(scalar.sim, b.sim, scalar.paddle));
@@ -318,16 +319,20 @@ TEST(PhysicsLanes, ASimulationGivesTheSameBitsOnePairAtATimeTwoAndFour) {
     }
 }
 
-TEST(PhysicsLanes, AWidthThatIsNotOneTwoOrFourIsRefused) {
-  SimulationOptions opt;
-  opt.pair_lanes = 3;
-  PaddleBox b = paddle_box(opt, 1e-6, 0.03, 50, 0.01, 0.0, 5);
-  try {
-    b.sim.run(1);
-    FAIL() << "pair_lanes = 3 was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("pair_lanes must be 0, 1, 2 or 4"), std::string::npos)
-        << e.what();
+TEST(PhysicsLanes, AWidthThatIsNotOneTwoFourOrEightIsRefused) {
+  for (int bad : {3, 16, -1}) {
+    SimulationOptions opt;
+    opt.pair_lanes = bad;
+    PaddleBox b = paddle_box(opt, 1e-6, 0.03, 50, 0.01, 0.0, 5);
+    try {
+      b.sim.run(1);
+      FAIL() << "pair_lanes = " << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("pair_lanes must be 0, 1, 2, 4 or 8, not " +
+                                           std::to_string(bad)),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 /// Lanes: W contacts computed side by side, one in each element of a vector register -- W = 2
-/// with SSE2, which every x86-64 has, W = 4 with AVX2 (in the translation unit built for it,
-/// dem/pair_loop_avx2.cpp, taken when the processor has it). Each lane performs the IEEE
+/// with SSE2, which every x86-64 has, W = 4 with AVX2 and W = 8 with AVX-512 (in the
+/// translation units built for them, dem/pair_loop_avx2.cpp and dem/pair_loop_avx512.cpp, taken
+/// when the processor has it). Each lane performs the IEEE
 /// operations of the scalar code in the same order -- a `Real<W>` is a GCC vector of doubles,
 /// its arithmetic the element-wise one, its square root the correctly rounded one, a branch
 /// becomes a `select` of both results; no fused multiply-add (the AVX2 copy is built with
@@ -43,6 +44,13 @@ FT4DEM_LANE Real<W> lanes_of(F&& f) {
 FT4DEM_LANE Real<2> sqrt(Real<2> a) { return Real<2>(_mm_sqrt_pd(__m128d(a))); }
 #ifdef __AVX2__
 FT4DEM_LANE Real<4> sqrt(Real<4> a) { return Real<4>(_mm256_sqrt_pd(__m256d(a))); }
+#endif
+#ifdef __AVX512F__
+// The masked form with every lane taken (its pass-through is `a`): GCC 12's _mm512_sqrt_pd
+// passes an undefined vector through, which -Wmaybe-uninitialized reports.
+FT4DEM_LANE Real<8> sqrt(Real<8> a) {
+  return Real<8>(_mm512_mask_sqrt_pd(__m512d(a), __mmask8(0xFF), __m512d(a)));
+}
 #endif
 /// std::fabs: the sign bit cleared.
 template <class R>
