@@ -9,11 +9,12 @@ list(REMOVE_ITEM FT4DEM_DEM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pair_loop_avx2.c
 add_library(ft4dem_dem_avx2 OBJECT pair_loop_avx2.cpp)
 target_link_libraries(ft4dem_dem_avx2 PRIVATE ft4dem_core ft4dem_io ft4dem_warnings)
 target_compile_options(ft4dem_dem_avx2 PRIVATE -mavx2 -mno-fma -fno-math-errno)
-# The pair loop at eight lanes, built for AVX-512 F the same way (the same test checks it); the
-# contraction of a multiply and an add is off as well as FMA.
+# The pair loop at eight lanes, built for AVX-512 F the same way (the same test checks its
+# symbols). AVX-512 F has its own fused multiply-adds, which -mno-fma does not remove (and with
+# clang -mno-fma turns AVX-512 off): no multiply and add is contracted into one instead.
 add_library(ft4dem_dem_avx512 OBJECT pair_loop_avx512.cpp)
 target_link_libraries(ft4dem_dem_avx512 PRIVATE ft4dem_core ft4dem_io ft4dem_warnings)
-target_compile_options(ft4dem_dem_avx512 PRIVATE -mavx2 -mavx512f -mno-fma -ffp-contract=off
+target_compile_options(ft4dem_dem_avx512 PRIVATE -mavx2 -mavx512f -ffp-contract=off
                                                  -fno-math-errno)
 add_library(ft4dem_dem STATIC ${FT4DEM_DEM_SOURCES} $<TARGET_OBJECTS:ft4dem_dem_avx2>
                               $<TARGET_OBJECTS:ft4dem_dem_avx512>)

@@ -1,5 +1,5 @@
 // The pair loop at eight lanes (pair_loop.hpp), built with -mavx512f (src/dem/CMakeLists.txt;
-// no -mfma, no contraction: a fused multiply-add would round differently from the scalar law).
+// -ffp-contract=off: a fused multiply-add would round differently from the scalar law).
 // As pair_loop_avx2.cpp: it holds nothing else, and every function it uses is inlined into
 // pair_range_avx512 (the build checks this). The walls' law stays at four lanes.
 #include "dem/pair_loop.hpp"

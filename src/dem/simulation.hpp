@@ -48,8 +48,9 @@ struct SimulationOptions {
   double near_skin = 0.1;
   /// Near lists: 0 = automatic (of the pairs where a thread takes at least
   /// NEAR_MIN_PAIRS_PER_THREAD pairs; of the walls alone -- analytic walls and mesh candidates
-  /// -- where there is a mesh), 1 = always (pairs and walls), -1 = never (every pair of the list
-  /// and every wall candidate each step). The same bits for every choice.
+  /// -- where a mesh has MESH_NEAR_MIN_CANDIDATES candidates a particle), 1 = always (pairs and
+  /// walls), -1 = never (every pair of the list and every wall candidate each step). The same
+  /// bits for every choice.
   int near_list = 0;
 };
 
@@ -119,8 +120,8 @@ class Simulation {
   /// than the near lists do (BENCHMARKS.md, "The near list").
   static constexpr std::size_t NEAR_MIN_PAIRS_PER_THREAD = 10000;
   /// A mesh's candidates are thinned by near lists (SimulationOptions::near_list = 0) where it
-  /// has at least this many per particle that has any: the reference STL blade's 37 gained
-  /// 1.08x, the coarse blade's 8 lost 1.01x (BENCHMARKS.md, "Near lists of the mesh").
+  /// has at least this many per particle that has any: thinned, the reference STL blade's 37
+  /// gained 8%, the coarse blade's 8 lost 1.2% (BENCHMARKS.md, "Near lists of the mesh").
   static constexpr std::size_t MESH_NEAR_MIN_CANDIDATES = 16;
   /// Whether the near lists thin a mesh's candidates now (SimulationOptions::near_list).
   bool mesh_near_lists() const {
@@ -282,7 +283,7 @@ class Simulation {
   /// near_skin_ from x_at_near_, or, for a mesh, that displacement and the mesh's own
   /// (wall_origin_at_near_, wall_angle_at_near_) add up to near_skin_. Made by near_particles().
   /// Near lists are kept (near_on_) where the pair loop takes them (near_pairs_on_) or, on their
-  /// own, for the walls where there is a mesh (SimulationOptions::near_list = 0).
+  /// own, for the walls where a mesh has many candidates (mesh_dense_; near_list = 0).
   std::vector<PairRef> near_pairs_;
   std::uint64_t near_pairs_gen_ = ~std::uint64_t{0};  // near_gen_ of near_pairs_
   std::vector<Vec3> x_at_near_;

@@ -24,3 +24,15 @@ if(own EQUAL 0)
   message(FATAL_ERROR "the objects define no pair_range_avx2: are they the right files?")
 endif()
 message(STATUS "${own} symbols, all the four- and eight-lane loops'")
+# Nor may they hold a fused multiply-add (AVX-512 F has its own, which -mno-fma does not remove):
+# it rounds once where the scalar law rounds twice, and the lanes would give other bits
+# (src/dem/CMakeLists.txt builds them with -ffp-contract=off). Checked here on any processor.
+execute_process(COMMAND objdump -d ${OBJECTS} OUTPUT_VARIABLE code RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "objdump failed on ${OBJECTS}")
+endif()
+string(REGEX MATCH "vfn?m(add|sub)[0-9a-z]*" fused "${code}")
+if(fused)
+  message(FATAL_ERROR "an AVX2 or AVX-512 object holds a fused multiply-add: ${fused}")
+endif()
+message(STATUS "no fused multiply-add")
